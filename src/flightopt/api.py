@@ -1,0 +1,21 @@
+"""`solve`: the one entry point, a solver answer that has passed its verification."""
+
+from __future__ import annotations
+
+from . import solvers, verification
+from .result import Result, Status
+
+
+def solve(problem, method: str = "auto") -> Result:
+    """Solve `problem` and verify the answer by independent re-simulation.
+
+    `method` is ``"auto"`` (the exact closed form where one applies, else a numerical
+    method) or a method name (for soft landing: ``"closed-form"``, ``"shooting"``). The
+    result's `status` is ``SUCCESS`` only if the re-simulation of its controls meets the
+    boundary conditions; otherwise `message` says why. Raises `UnknownMethodError` for a
+    method that does not exist or does not apply to the problem.
+    """
+    raw = solvers.run(problem, method)
+    if raw.status is not Status.UNVERIFIED:
+        return raw
+    return raw.with_verification(verification.verify(problem, raw))

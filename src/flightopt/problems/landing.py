@@ -1,0 +1,160 @@
+"""The vertical soft-landing problem (MODELS.md §2; seed 001 §4, seed 002 §4.1).
+
+A rocket at altitude H with vertical velocity V (negative = down) falls freely until the
+switch time t*, then burns at the full mass flow α until touchdown at T, where it must
+arrive with y(T) = 0 and ẏ(T) = 0. Notation map: m0 = `vehicle.mass`,
+k = `vehicle.exhaust_velocity`, α = `vehicle.max_mass_flow`, g = `environment.gravity`,
+R (seed 001) or γ (seed 002) = `environment.drag_coefficient`, β = `environment.drag_decay`.
+
+The field names mirror the scenario file, so that an error names the key the user wrote.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import ClassVar
+
+from ..models import drag, gravity, rocket
+from ..errors import InvalidInputError
+from . import _validate as check
+
+EARTH_RADIUS = 6_371_000.0
+"""Mean Earth radius (m), the default `planet_radius` for inverse-square gravity."""
+
+
+@dataclass(frozen=True)
+class Vehicle:
+    """A rocket: initial mass m0 (kg), exhaust speed k (m/s), maximal mass flow α (kg/s).
+
+    `dry_mass` is the mass without propellant: the rocket may burn at most
+    m0 − dry_mass. `constant_mass = True` is the seeds' approximation in which the
+    dynamics use m0 throughout (the propellant is still counted).
+    """
+
+    mass: float
+    exhaust_velocity: float
+    max_mass_flow: float
+    dry_mass: float = 0.0
+    constant_mass: bool = False
+
+    def validate(self, prefix: str = "vehicle") -> None:
+        m0 = check.positive(f"{prefix}.mass", self.mass)
+        check.positive(f"{prefix}.exhaust_velocity", self.exhaust_velocity)
+        check.positive(f"{prefix}.max_mass_flow", self.max_mass_flow)
+        dry = check.nonnegative(f"{prefix}.dry_mass", self.dry_mass)
+        if dry >= m0:
+            raise InvalidInputError(
+                f"{prefix}.dry_mass", f"must be less than {prefix}.mass = {m0:g} kg", dry
+            )
+        check.flag(f"{prefix}.constant_mass", self.constant_mass)
+
+    @property
+    def propellant(self) -> float:
+        """Usable propellant m0 − dry_mass (kg)."""
+        return self.mass - self.dry_mass
+
+    @property
+    def max_thrust(self) -> float:
+        return rocket.thrust(self.max_mass_flow, self.exhaust_velocity)
+
+
+@dataclass(frozen=True)
+class Environment:
+    """Gravity and atmosphere of a flat or spherical planet.
+
+    Drag is c·v²·e^{−βh} against the motion (c = `drag_coefficient` in kg/m,
+    β = `drag_decay` in 1/m; β = 0 is the seeds' R·v² law).
+    """
+
+    gravity: float = 9.81
+    gravity_model: str = "constant"
+    planet_radius: float = EARTH_RADIUS
+    drag_coefficient: float = 0.0
+    drag_decay: float = 0.0
+
+    GRAVITY_MODELS: ClassVar[tuple[str, ...]] = ("constant", "inverse-square")
+
+    def validate(self, prefix: str = "environment") -> None:
+        check.positive(f"{prefix}.gravity", self.gravity)
+        check.choice(f"{prefix}.gravity_model", self.gravity_model, self.GRAVITY_MODELS)
+        check.positive(f"{prefix}.planet_radius", self.planet_radius)
+        check.nonnegative(f"{prefix}.drag_coefficient", self.drag_coefficient)
+        check.nonnegative(f"{prefix}.drag_decay", self.drag_decay)
+
+    def gravity_at(self, h):
+        if self.gravity_model == "inverse-square":
+            return gravity.inverse_square(h, self.gravity, self.planet_radius)
+        return gravity.constant(h, self.gravity)
+
+    def drag_at(self, v, h):
+        """Vertical drag force (N) at velocity v and altitude h."""
+        return drag.force_1d(v, h, self.drag_coefficient, self.drag_decay)
+
+    @property
+    def has_drag(self) -> bool:
+        return self.drag_coefficient > 0
+
+
+@dataclass(frozen=True)
+class InitialState:
+    """Altitude H (m, ≥ 0) and vertical velocity V (m/s, negative = descending) at t = 0."""
+
+    altitude: float
+    velocity: float = 0.0
+
+    def validate(self, prefix: str = "initial") -> None:
+        check.nonnegative(f"{prefix}.altitude", self.altitude)
+        check.number(f"{prefix}.velocity", self.velocity)
+
+
+@dataclass(frozen=True)
+class SoftLanding:
+    """Free fall, then full thrust, to touch down at rest: find t* and T.
+
+    Methods that apply: ``closed-form`` for the seeds' three variants (constant gravity,
+    no altitude dependence of drag, and drag only with constant mass), ``shooting`` for
+    every case.
+    """
+
+    vehicle: Vehicle
+    initial: InitialState
+    environment: Environment = field(default_factory=Environment)
+
+    kind: ClassVar[str] = "soft-landing"
+
+    def __post_init__(self) -> None:
+        self.vehicle.validate()
+        self.environment.validate()
+        self.initial.validate()
+
+    @property
+    def variant(self) -> str | None:
+        """The seeds' closed-form variant this case belongs to, or None if it has none."""
+        env = self.environment
+        if env.gravity_model != "constant" or env.drag_decay > 0:
+            return None
+        if not env.has_drag:
+            return "constant-mass" if self.vehicle.constant_mass else "variable-mass"
+        return "constant-mass-drag" if self.vehicle.constant_mass else None
+
+    def inertial_mass(self, propellant_used):
+        """The mass in the equations of motion after burning `propellant_used` kg."""
+        if self.vehicle.constant_mass:
+            return self.vehicle.mass + 0 * propellant_used
+        return self.vehicle.mass - propellant_used
+
+    def rhs(self, t, state, mass_flow):
+        """Right-hand side of (y, v, p)' with p the propellant burnt so far.
+
+        Works on NumPy values and CasADi symbols: ẏ = v, v̇ = (u k + D)/m − g, ṗ = u.
+        """
+        y, v, p = state[0], state[1], state[2]
+        m = self.inertial_mass(p)
+        a = rocket.acceleration_1d(
+            m,
+            mass_flow,
+            self.vehicle.exhaust_velocity,
+            self.environment.gravity_at(y),
+            self.environment.drag_at(v, y),
+        )
+        return (v, a, -rocket.mass_rate(mass_flow))

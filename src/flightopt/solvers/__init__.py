@@ -1,0 +1,69 @@
+"""Solvers: each returns a `Result` with status UNVERIFIED (or a failure); `flightopt.solve`
+adds the verification. `run(problem, method)` is the one dispatch point.
+
+A method is registered per problem kind with a function that says whether it applies
+(None) or why not (a reason the user can act on).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+from ..errors import UnknownMethodError
+from ..result import Result
+from .closed_form import landing as landing_closed_form
+from .shooting import landing as landing_shooting
+
+
+@dataclass(frozen=True)
+class Method:
+    name: str
+    solve: Callable[[object], Result]
+    applies: Callable[[object], str | None]
+
+
+METHODS: dict[str, tuple[Method, ...]] = {
+    "soft-landing": (
+        Method("closed-form", landing_closed_form.solve, landing_closed_form.applies),
+        Method("shooting", landing_shooting.solve, landing_shooting.applies),
+    ),
+}
+"""Methods per problem kind, in the order `method="auto"` tries them."""
+
+
+def methods_for(problem) -> tuple[Method, ...]:
+    try:
+        return METHODS[problem.kind]
+    except (KeyError, AttributeError):
+        raise UnknownMethodError(f"no solver knows the problem {problem!r}") from None
+
+
+def choose(problem, method: str = "auto") -> Method:
+    """The method that will solve `problem`: the named one, or the first that applies."""
+    candidates = methods_for(problem)
+    names = [m.name for m in candidates]
+    if method == "auto":
+        for m in candidates:
+            if m.applies(problem) is None:
+                return m
+        raise UnknownMethodError(f"no method applies to this {problem.kind} problem")
+    for m in candidates:
+        if m.name == method:
+            reason = m.applies(problem)
+            if reason is not None:
+                others = [n for n in names if n != method]
+                raise UnknownMethodError(
+                    f"method '{method}' does not apply: {reason}; use method='auto'"
+                    + (f" or one of {', '.join(repr(n) for n in others)}" if others else "")
+                )
+            return m
+    raise UnknownMethodError(
+        f"unknown method '{method}' for {problem.kind}; choose 'auto' or one of "
+        + ", ".join(repr(n) for n in names)
+    )
+
+
+def run(problem, method: str = "auto") -> Result:
+    """Solve without verification (see `flightopt.solve` for the verified answer)."""
+    return choose(problem, method).solve(problem)

@@ -1,0 +1,16 @@
+"""Independent checks of solver answers: re-simulate the controls, recompute residuals."""
+
+from __future__ import annotations
+
+from ..result import Result, Verification
+from . import landing
+
+VERIFIERS = {"soft-landing": landing.verify}
+
+
+def verify(problem, result: Result) -> Verification:
+    """Re-simulate `result`'s controls for `problem` and check its boundary conditions."""
+    return VERIFIERS[problem.kind](problem, result)
+
+
+__all__ = ["verify"]

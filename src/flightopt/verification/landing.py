@@ -1,0 +1,110 @@
+"""Independent re-simulation of a soft-landing answer.
+
+The claimed controls (engine off on [0, t*], mass flow α on [t*, T]) are integrated with
+`scipy.integrate.solve_ivp` over the two fixed intervals — no events, no root finding,
+nothing shared with the solvers but the equations of motion — and the end state is held
+to the boundary conditions y(T) = 0, ẏ(T) = 0. The flight must also stay above ground
+before T and burn no more propellant than m0 − dry_mass.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from ..problems.landing import SoftLanding
+from ..result import Result, Trajectory, Verification
+
+RTOL = 1e-12
+ATOL = 1e-12
+INTEGRATOR = "DOP853"
+RELATIVE_TOLERANCE = 1e-8
+"""Touchdown misses are held to 1e-8 of the problem's scales (energy height and the
+free-fall speed from it): about 1e4 times what the integration itself can resolve
+(measured: misses of 1e-12 to 1e-11 relative on the published cases)."""
+SAMPLES_PER_PHASE = 400
+
+
+def _phase(problem, mass_flow, t0, t1, state0):
+    if t1 <= t0:
+        return None, np.asarray(state0, float)
+    sol = solve_ivp(
+        lambda t, s: problem.rhs(t, s, mass_flow), (t0, t1), np.asarray(state0, float),
+        method=INTEGRATOR, rtol=RTOL, atol=ATOL, dense_output=True,
+    )
+    if not sol.success:
+        raise RuntimeError(f"re-simulation failed: {sol.message}")
+    return sol, sol.y[:, -1]
+
+
+def simulate(problem: SoftLanding, t_switch: float, t_final: float):
+    """Fly the bang-bang control; returns (trajectory, end state (y, v, p))."""
+    veh = problem.vehicle
+    s0 = np.array([problem.initial.altitude, problem.initial.velocity, 0.0])
+    fall, s1 = _phase(problem, 0.0, 0.0, t_switch, s0)
+    burn, s2 = _phase(problem, veh.max_mass_flow, t_switch, t_final, s1)
+    pieces, flows = [], []
+    for sol, t0, t1, u in ((fall, 0.0, t_switch, 0.0), (burn, t_switch, t_final,
+                                                       veh.max_mass_flow)):
+        if sol is not None:
+            t = np.linspace(t0, t1, SAMPLES_PER_PHASE)
+            pieces.append((t, sol.sol(t)))
+            flows.append(np.full(t.shape, u))
+    if not pieces:
+        pieces, flows = [(np.array([0.0]), s0[:, None])], [np.zeros(1)]
+    t = np.concatenate([p[0] for p in pieces])
+    y = np.concatenate([p[1] for p in pieces], axis=1)
+    u = np.concatenate(flows)
+    trajectory = Trajectory(
+        t=t,
+        states={
+            "altitude": y[0],
+            "velocity": y[1],
+            "mass": np.asarray(problem.inertial_mass(y[2]), float) * np.ones_like(t),
+            "propellant_used": y[2],
+        },
+        controls={"mass_flow": u, "thrust": u * veh.exhaust_velocity},
+        events={"switch": float(t_switch), "touchdown": float(t_final)},
+    )
+    return trajectory, s2
+
+
+def scales(problem: SoftLanding) -> tuple[float, float]:
+    """Length and speed scales: the energy height H + V²/(2g) and sqrt(2g·that)."""
+    g = problem.environment.gravity
+    height = problem.initial.altitude + problem.initial.velocity ** 2 / (2 * g)
+    height = max(height, 1e-3)
+    return height, float(np.sqrt(2 * g * height))
+
+
+def verify(problem: SoftLanding, result: Result) -> Verification:
+    t_switch = result.quantities["switch_time"]
+    t_final = result.quantities["final_time"]
+    length, speed = scales(problem)
+    tol = {
+        "altitude_error": RELATIVE_TOLERANCE * length,
+        "velocity_error": RELATIVE_TOLERANCE * speed,
+        "ground_penetration": RELATIVE_TOLERANCE * length,
+        "propellant_excess": 1e-9 * problem.vehicle.mass,
+    }
+    if not (0 <= t_switch <= t_final and np.isfinite(t_final)):
+        errors = dict.fromkeys(tol, float("nan"))
+        return Verification(False, errors, tol,
+                            f"inadmissible times t* = {t_switch:g} s, T = {t_final:g} s")
+    trajectory, end = simulate(problem, t_switch, t_final)
+    errors = {
+        "altitude_error": abs(float(end[0])),
+        "velocity_error": abs(float(end[1])),
+        "ground_penetration": max(0.0, -float(np.min(trajectory.states["altitude"]))),
+        "propellant_excess": max(0.0, float(end[2]) - problem.vehicle.propellant),
+    }
+    failed = [k for k in tol if not errors[k] <= tol[k]]
+    if failed:
+        words = "; ".join(f"{k.replace('_', ' ')} {errors[k]:.3g} > {tol[k]:.3g}"
+                          for k in failed)
+        message = f"re-simulation of the controls misses the soft landing: {words}"
+    else:
+        message = (f"re-simulated touchdown: |y(T)| = {errors['altitude_error']:.2g} m, "
+                   f"|v(T)| = {errors['velocity_error']:.2g} m/s")
+    return Verification(not failed, errors, tol, message, f"solve_ivp {INTEGRATOR}",
+                        trajectory)
