@@ -121,6 +121,14 @@ class SoftLanding:
     environment: Environment = field(default_factory=Environment)
 
     kind: ClassVar[str] = "soft-landing"
+    QUANTITIES: ClassVar[dict[str, str]] = {
+        "switch_time": "s",
+        "final_time": "s",
+        "burn_time": "s",
+        "final_mass": "kg",
+        "propellant_used": "kg",
+    }
+    """The named results of a solve and their SI units."""
 
     def __post_init__(self) -> None:
         self.vehicle.validate()

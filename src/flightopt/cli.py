@@ -1,0 +1,106 @@
+"""The `flightopt` command: parse arguments, call the library, print, set the exit code.
+
+Exit codes: 0 solved and verified; 2 bad input (scenario, arguments, method); 3 no
+admissible solution (infeasible); 4 the solver or its verification failed; 1 `reproduce`
+found a value it cannot reproduce; 70 an internal error (a bug: please report it).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from . import __version__
+from .api import solve
+from .errors import FlightoptError
+
+EXIT_BAD_INPUT = 2
+EXIT_INTERNAL = 70
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(
+        prog="flightopt",
+        description="Optimal trajectories of flying vehicles, every answer verified.",
+    )
+    p.add_argument("--version", action="version", version=f"flightopt {__version__}")
+    p.add_argument("--debug", action="store_true", help="show tracebacks of internal errors")
+    sub = p.add_subparsers(dest="command", required=True)
+    s = sub.add_parser("solve", help="solve a scenario file (TOML)")
+    s.add_argument("scenario", help="path to the scenario file")
+    s.add_argument("--method", help="override [solver] method (e.g. closed-form, shooting)")
+    s.add_argument("--json", action="store_true", help="print one JSON object")
+    s.add_argument("--plot", metavar="PNG", help="write a figure of the trajectory")
+    r = sub.add_parser("reproduce", help="recompute every published value")
+    r.add_argument("--json", action="store_true", help="print a JSON list of rows")
+    return p
+
+
+def _write_figure(fig, path: str) -> None:
+    target = Path(path)
+    if not target.parent.exists():
+        raise FlightoptError(f"--plot: folder does not exist: {target.parent}")
+    try:
+        fig.savefig(target, dpi=120)
+    except (OSError, ValueError) as exc:
+        raise FlightoptError(f"--plot: cannot write {target}: {exc}") from None
+
+
+def _solve(args) -> int:
+    from .io import scenario as scenario_io
+    from .io.output import result_to_dict
+    from .reporting.text import result_summary
+
+    try:
+        scenario = scenario_io.load(args.scenario)
+    except FlightoptError as exc:
+        raise FlightoptError(f"{args.scenario}: {exc}") from None
+    result = solve(scenario.problem, method=args.method or scenario.method)
+    if args.json:
+        print(json.dumps(result_to_dict(result, scenario.problem), indent=2))
+    else:
+        print(result_summary(result, scenario.problem, scenario.title))
+    if args.plot:
+        if result.trajectory is None:
+            print(f"no figure written: {result.message}", file=sys.stderr)
+        else:
+            from .plotting import landing_figure
+
+            _write_figure(landing_figure(result, scenario.title), args.plot)
+            if not args.json:
+                print(f"figure written to {args.plot}")
+    return result.status.exit_code
+
+
+def _reproduce(args) -> int:
+    from .reporting.text import reproduce_table
+    from .reproduce import rows
+
+    table = rows()
+    if args.json:
+        print(json.dumps([r.as_dict() for r in table], indent=2))
+    else:
+        print(reproduce_table(table))
+    return 1 if any(r.verdict == "mismatch" for r in table) else 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = _parser().parse_args(argv)
+    try:
+        return {"solve": _solve, "reproduce": _reproduce}[args.command](args)
+    except FlightoptError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except Exception as exc:  # a bug: say so plainly instead of a traceback
+        if args.debug:
+            raise
+        print(f"internal error: {type(exc).__name__}: {exc}\n"
+              "This is a bug in flightopt; rerun with --debug and report the traceback.",
+              file=sys.stderr)
+        return EXIT_INTERNAL
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,1 @@
+"""Reading scenarios and writing results (the CLI does the actual file writing)."""

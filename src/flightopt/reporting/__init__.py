@@ -1,0 +1,1 @@
+"""Human-readable output: text summaries and tables (strings; the CLI prints them)."""

@@ -1,0 +1,70 @@
+"""Plain-text summaries of results and of the reproduction table."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+from ..reproduce import Row
+from ..result import Result
+
+LABELS = {
+    "switch_time": "switch time t*",
+    "final_time": "landing time T",
+    "burn_time": "burn time T − t*",
+    "final_mass": "final mass",
+    "propellant_used": "propellant used",
+}
+
+
+def result_summary(result: Result, problem: Any = None, title: str = "") -> str:
+    units = getattr(problem, "QUANTITIES", {})
+    lines = [title] if title else []
+    lines.append(f"{result.problem}: {result.status.value} ({result.method})")
+    lines.append(f"  {result.message}")
+    for name in units or result.quantities:
+        if name in result.quantities:
+            label = LABELS.get(name, name.replace("_", " "))
+            lines.append(f"  {label:<20} {result.quantities[name]:>14.6f} {units.get(name, '')}")
+    v = result.verification
+    if v is not None:
+        lines.append(f"  verification: {'passed' if v.passed else 'FAILED'} ({v.method})")
+        for name, err in v.errors.items():
+            lines.append(f"    {name:<20} {err:.3g}  (tolerance {v.tolerances[name]:.3g})")
+        if not v.passed:
+            lines.append(f"    {v.message}")
+    return "\n".join(lines)
+
+
+def _fmt(value: float | None, decimals: int) -> str:
+    return "—" if value is None else f"{value:.{decimals + 2}f}"
+
+
+def reproduce_table(rows: Sequence[Row]) -> str:
+    """A table of source, quantity, printed, computed, verdict; errata explained below."""
+    header = ("source", "quantity", "published", "computed", "verdict")
+    body = [
+        (r.source, r.quantity, f"{r.published:.{r.decimals}f}", _fmt(r.computed, r.decimals),
+         r.verdict if r.corrected is None else f"{r.verdict} (correct: "
+         f"{r.corrected:.{r.decimals}f})")
+        for r in rows
+    ]
+    widths = [max(len(str(x)) for x in col) for col in zip(header, *body, strict=True)]
+    line = "  ".join
+    out = [line(h.ljust(w) for h, w in zip(header, widths, strict=True))]
+    out.append(line("-" * w for w in widths))
+    out += [line(c.ljust(w) for c, w in zip(row, widths, strict=True)) for row in body]
+    notes = [r for r in rows if r.evidence]
+    if notes:
+        out.append("")
+        seen = set()
+        for r in notes:
+            if (r.source, r.evidence) not in seen:
+                seen.add((r.source, r.evidence))
+                out.append(f"{r.source}: {r.evidence}")
+    counts: dict[str, int] = {}
+    for r in rows:
+        counts[r.verdict] = counts.get(r.verdict, 0) + 1
+    out.append("")
+    out.append(", ".join(f"{n} {v}" for v, n in counts.items()))
+    return "\n".join(out)

@@ -1,0 +1,84 @@
+"""The published numbers, recomputed: one row per printed value with a verdict.
+
+Verdicts: ``match`` — the computed value agrees with the printed one to the printed
+digits; ``erratum`` — the source is wrong, the computed value agrees with the corrected
+one, and `evidence` shows what re-simulating the printed value gives; ``mismatch`` — a
+flightopt bug (the computed value agrees with neither).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from .api import solve
+from .problems._reference import PublishedCase
+from .problems.landing_cases import CASES as LANDING_CASES
+from .verification.landing import simulate
+
+
+@dataclass(frozen=True)
+class Row:
+    source: str
+    case: str
+    quantity: str
+    published: float
+    computed: float | None
+    verdict: str
+    corrected: float | None = None
+    evidence: str = ""
+    decimals: int = 4
+    unit: str = ""
+
+    def as_dict(self) -> dict:
+        return {
+            "source": self.source,
+            "case": self.case,
+            "quantity": self.quantity,
+            "published": self.published,
+            "computed": self.computed,
+            "verdict": self.verdict,
+            "corrected": self.corrected,
+            "evidence": self.evidence,
+            "unit": self.unit,
+        }
+
+
+def _landing_evidence(case: PublishedCase) -> str:
+    """Fly the printed (t*, T) and say where the rocket is at T."""
+    printed = {r.quantity: r.printed for r in case.references}
+    t_switch, t_final = printed["switch_time"], printed["final_time"]
+    _, end = simulate(case.problem, t_switch, t_final)
+    return (
+        f"re-simulating the printed t* = {t_switch} s, T = {t_final} s gives "
+        f"y(T) = {end[0]:.1f} m, v(T) = {end[1]:.3f} m/s: it does not land"
+    )
+
+
+def _case_rows(case: PublishedCase, evidence) -> list[Row]:
+    result = solve(case.problem)
+    units = getattr(case.problem, "QUANTITIES", {})
+    rows = []
+    for ref in case.references:
+        computed = result.quantities.get(ref.quantity) if result.success else None
+        corrected = None
+        note = ""
+        if computed is None:
+            verdict, note = "mismatch", f"not solved: {result.message}"
+        elif ref.agrees(computed):
+            verdict = "match"
+        elif ref.corrected is not None and ref.agrees(computed, with_corrected=True):
+            verdict, corrected = "erratum", ref.corrected
+            note = f"{ref.erratum}; {evidence(case)}"
+        else:
+            verdict = "mismatch"
+        rows.append(Row(ref.source, case.id, ref.quantity, ref.printed, computed, verdict,
+                        corrected, note, ref.decimals, units.get(ref.quantity, "")))
+    return rows
+
+
+def rows() -> list[Row]:
+    """Every published value flightopt reproduces, in source order."""
+    out: list[Row] = []
+    for case in LANDING_CASES:
+        out.extend(_case_rows(case, _landing_evidence))
+    return out
