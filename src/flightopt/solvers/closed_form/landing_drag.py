@@ -13,7 +13,8 @@ and their intersection is explicit: e^{2ξ² y*} = a_T / (B + (g − ξ²V²) e^
 The times follow from the seeds' tanh/tan laws:
 
 - burn:       T − t* = atan(ξ|v*|/√B) / (ξ√B)
-- free fall:  atanh(ξ|v|/√g) / (ξ√g) between |V| and |v*| (acoth above the terminal speed)
+- free fall:  atanh(ξ|v|/√g) / (ξ√g) between |V| and |v*| (acoth above the terminal speed),
+  evaluated in a form that stays exact near the terminal speed (see `_fall_time`)
 - a rising start (V > 0) first coasts to its apex, drag and gravity both pulling down:
   after atan(ξV/√g)/(ξ√g), at H + ln(1 + ξ²V²/g)/(2ξ²).
 
@@ -38,14 +39,18 @@ def _coast_to_apex(H, V, g, xi):
 
 
 def _fall_time(speed_from, speed_to, H_from, y_to, g, xi):
-    """Time of a drag-limited fall between two speeds (both below or both above v_t)."""
+    """Time of a drag-limited fall from (H_from, speed_from) to (y_to, speed_to).
+
+    With x = ξ|v|/√g the time is [atanh x]/(ξ√g) below the terminal speed and
+    [acoth x]/(ξ√g) above it. Near the terminal speed both lose every digit to
+    cancellation in 1 − x, so use the free-fall law 1 − x² ∝ e^{2ξ²y} (exact along the
+    fall): atanh x_to − atanh x_from = ln((1 + x_to)/(1 + x_from)) + ξ²(H_from − y_to),
+    and the same for acoth. One formula, exact on both sides and at the terminal speed.
+    """
     rg = np.sqrt(g)
-    v_t = rg / xi
-    below = np.atanh(xi * speed_to / rg) - np.atanh(xi * speed_from / rg)
-    above = np.atanh(rg / (xi * speed_to)) - np.atanh(rg / (xi * speed_from))
-    t = np.where(speed_from < v_t, below, above) / (xi * rg)
-    # Exactly at the terminal speed the fall is uniform.
-    return np.where(speed_from == v_t, (H_from - y_to) / v_t, t)
+    x_from, x_to = xi * speed_from / rg, xi * speed_to / rg
+    gain = np.log1p((x_to - x_from) / (1 + x_from))
+    return (gain + xi * xi * (H_from - y_to)) / (xi * rg)
 
 
 def switch_and_landing(H, V, g, a_thrust, xi):

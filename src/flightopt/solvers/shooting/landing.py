@@ -62,8 +62,8 @@ def solve(problem: SoftLanding) -> Result:
             return -v * v / (2 * g0)
         if end.reason == "stop" or v > 0:
             return y
-        # Burnt its whole mass while still falling: it cannot stop from here.
-        return -(y + v * v / (2 * g0))
+        # Burnt its whole mass while still falling: the switch came too late.
+        return -max(v * v / (2 * g0), 1e-300)
 
     ground = flight.free_fall(problem)
     if ground.reason != "ground":
@@ -79,6 +79,13 @@ def solve(problem: SoftLanding) -> Result:
     if r0 == 0:
         t_switch = 0.0
     else:
+        r_ground = residual(ground.t)
+        if not r_ground < 0:
+            return _fail(problem, Status.SOLVER_FAILED,
+                         f"could not bracket the switch time: a burn started at touchdown "
+                         f"(t = {ground.t:.6g} s) leaves residual {r_ground:.3g} ≥ 0; the "
+                         "scenario is probably degenerate (altitude or speeds near 0)",
+                         start, nfev=nfev)
         t_switch, info = brentq(residual, 0.0, ground.t, xtol=XTOL, rtol=8.9e-16,
                                 maxiter=200, full_output=True, disp=False)
         if not info.converged:

@@ -81,19 +81,31 @@ def free_fall(problem: SoftLanding, t_end: float = NEVER) -> PhaseEnd:
 
 
 def burn(problem: SoftLanding, t0: float, state0) -> PhaseEnd:
-    """Full thrust from (t0, state0) until the rocket stops, lands, or burns its whole mass."""
+    """Full thrust from (t0, state0) until the rocket stops, lands, or runs out of mass.
+
+    With variable mass the burn may consume the whole initial mass (the dry mass is
+    checked afterwards). With constant mass the mass never limits the burn; it ends
+    within |v|/(a_T − g0) + a margin, since the net deceleration is at least a_T − g0
+    (the caller has checked that it is positive).
+    """
     veh = problem.vehicle
-    remaining = veh.mass * (1 - 1e-9) - state0[2]
+    state0 = np.asarray(state0, float)
+    if state0[0] <= 0 and state0[1] < 0:
+        return PhaseEnd("ground", t0, state0, 0)
+    events = [("stop", _stop), ("ground", _ground)]
+    if veh.constant_mass:
+        brake = veh.max_thrust / veh.mass - problem.environment.gravity
+        t_end = t0 + 2 * (abs(state0[1]) + 1.0) / brake + 1.0
+    else:
+        remaining = veh.mass * (1 - 1e-9) - state0[2]
 
-    def exhausted(t, s):
-        return remaining - (s[2] - state0[2])
+        def exhausted(t, s):
+            return remaining - (s[2] - state0[2])
 
-    exhausted.terminal = True
-    t_end = t0 + max(remaining, 0.0) / veh.max_mass_flow
-    return _run(
-        problem, veh.max_mass_flow, t0, state0, t_end,
-        [("stop", _stop), ("ground", _ground), ("exhausted", exhausted)],
-    )
+        exhausted.terminal = True
+        events.append(("exhausted", exhausted))
+        t_end = t0 + max(remaining, 0.0) / veh.max_mass_flow
+    return _run(problem, veh.max_mass_flow, t0, state0, t_end, events)
 
 
 def immediate_burn_impact_speed(problem: SoftLanding) -> float:
