@@ -93,6 +93,11 @@ def main(argv: list[str] | None = None) -> int:
     except FlightoptError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    except BrokenPipeError:  # output piped into `head` and the like: not an error
+        import os
+
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
     except Exception as exc:  # a bug: say so plainly instead of a traceback
         if args.debug:
             raise

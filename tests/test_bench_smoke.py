@@ -1,0 +1,19 @@
+"""The benchmark script runs (its speed is measured by running it, not asserted here)."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def test_landing_benchmark_quick_run_finds_no_failures():
+    out = subprocess.run([sys.executable, str(ROOT / "bench" / "landing.py"), "--quick"],
+                         capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stderr
+    assert "fsolve (seeds)" in out.stdout
+    batch_rows = [line for line in out.stdout.splitlines() if "solve_batch" in line]
+    assert len(batch_rows) == 3
+    assert all(line.split()[-1] == "0" for line in batch_rows)  # zero failures

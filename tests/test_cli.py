@@ -1,0 +1,93 @@
+"""The command line, end to end, as a user runs it."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from flightopt.cli import main
+
+ROOT = Path(__file__).resolve().parents[1]
+EXAMPLE = ROOT / "examples" / "soft_landing_resl_variable.toml"
+
+
+def test_solve_prints_the_answer_and_verification(capsys):
+    assert main(["solve", str(EXAMPLE)]) == 0
+    out = capsys.readouterr().out
+    for text in ("switch time t*", "43.222803", "landing time T", "51.108898",
+                 "final mass", "605.695264", "propellant used", "394.304736",
+                 "verification: passed"):
+        assert text in out
+
+
+def test_solve_json_has_the_documented_keys(capsys):
+    assert main(["solve", str(EXAMPLE), "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["problem"] == "soft-landing"
+    assert out["status"] == "success"
+    assert out["switch_time"] == pytest.approx(43.2228, abs=0.5e-4)
+    assert out["final_time"] == pytest.approx(51.1089, abs=0.5e-4)
+    assert out["final_mass"] == pytest.approx(1000 - out["propellant_used"])
+    v = out["verification"]
+    assert v["passed"] is True
+    assert v["altitude_error"] <= v["tolerances"]["altitude_error"]
+    assert v["velocity_error"] <= v["tolerances"]["velocity_error"]
+    assert out["parameters"]["initial"]["altitude"] == 11000.0  # "11 km" read as SI
+
+
+def test_method_override_uses_shooting(capsys):
+    assert main(["solve", str(EXAMPLE), "--json", "--method", "shooting"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["method"] == "shooting"
+    assert out["switch_time"] == pytest.approx(43.2228, abs=0.5e-4)
+
+
+def test_unknown_method_is_bad_input(capsys):
+    assert main(["solve", str(EXAMPLE), "--method", "magic"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("error: unknown method 'magic'")
+
+
+def test_plot_writes_a_png_with_the_solution(tmp_path, capsys):
+    target = tmp_path / "landing.png"
+    assert main(["solve", str(EXAMPLE), "--plot", str(target)]) == 0
+    assert target.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_plot_into_missing_folder_is_a_clear_error(tmp_path, capsys):
+    assert main(["solve", str(EXAMPLE), "--plot", str(tmp_path / "no" / "x.png")]) == 2
+    assert "folder does not exist" in capsys.readouterr().err
+
+
+def test_missing_scenario_file(capsys):
+    assert main(["solve", "nowhere.toml"]) == 2
+    assert capsys.readouterr().err == "error: nowhere.toml: scenario file not found: nowhere.toml\n"
+
+
+def test_reproduce_json_rows(capsys):
+    assert main(["reproduce", "--json"]) == 0
+    rows = json.loads(capsys.readouterr().out)
+    assert len(rows) == 12
+    for row in rows:
+        assert {"source", "quantity", "published", "computed", "verdict"} <= set(row)
+    assert [r["verdict"] for r in rows].count("erratum") == 2
+
+
+def test_reproduce_text_table(capsys):
+    assert main(["reproduce"]) == 0
+    out = capsys.readouterr().out
+    assert "Moravec 2011 (seed 001), Tab. 4.2  switch_time  15.4758" in out
+    assert "erratum (correct: 13.6395)" in out
+    assert "10 match, 2 erratum" in out
+
+
+def test_installed_command_runs():
+    """The console script and `python -m flightopt` both exist and work."""
+    out = subprocess.run([sys.executable, "-m", "flightopt", "solve", str(EXAMPLE), "--json"],
+                         capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    assert json.loads(out.stdout)["status"] == "success"
