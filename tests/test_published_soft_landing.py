@@ -95,3 +95,26 @@ def test_reproduce_rows_cover_every_published_value():
     erratum = next(r for r in table if r.verdict == "erratum")
     assert "y(T) = -1437.0 m" in erratum.evidence
     assert erratum.corrected == 13.6395
+
+
+def test_moravec2011_eq_4_11_drops_a_factor_k_harmlessly_for_m0_1():
+    """MODELS.md §2: seed 001 eq. (4.11) prints exp{(−γT + v0 + ln m0)/k}; from v(T) = 0 it
+    must be exp{(−γT + v0 + k ln m0)/k}. With the seed's m0 = 1 (ln m0 = 0) the typo is
+    invisible; with seed 002's m0 = 1000 only the corrected form gives t*."""
+
+    def t_switch_from_T(T, m0, k, alpha, g, v0, k_factor):
+        return (np.exp((-g * T + v0 + k_factor * np.log(m0)) / k) + alpha * T - m0) / alpha
+
+    for case_id, m0, k, alpha in (
+        ("moravec2011_tab4_1", 1.0, 1200.0, 0.01),
+        ("resl2016_tab4_2", 1000.0, 1000.0, 50.0),
+    ):
+        exact = flightopt.solve(BY_ID[case_id].problem)
+        T = exact["final_time"]
+        corrected = t_switch_from_T(T, m0, k, alpha, 9.81, 0.0, k_factor=k)
+        printed = t_switch_from_T(T, m0, k, alpha, 9.81, 0.0, k_factor=1.0)
+        assert corrected == pytest.approx(exact["switch_time"], abs=1e-9)
+        if m0 == 1.0:
+            assert printed == corrected
+        else:
+            assert abs(printed - exact["switch_time"]) > 1.0  # seconds off

@@ -101,9 +101,11 @@ def main(argv: list[str] | None = None) -> int:
     except Exception as exc:  # a bug: say so plainly instead of a traceback
         if args.debug:
             raise
-        print(f"internal error: {type(exc).__name__}: {exc}\n"
-              "This is a bug in flightopt; rerun with --debug and report the traceback.",
-              file=sys.stderr)
+        print(
+            f"internal error: {type(exc).__name__}: {exc}\n"
+            "This is a bug in flightopt; rerun with --debug and report the traceback.",
+            file=sys.stderr,
+        )
         return EXIT_INTERNAL
 
 

@@ -71,8 +71,20 @@ def _case_rows(case: PublishedCase, evidence) -> list[Row]:
             note = f"{ref.erratum}; {evidence(case)}"
         else:
             verdict = "mismatch"
-        rows.append(Row(ref.source, case.id, ref.quantity, ref.printed, computed, verdict,
-                        corrected, note, ref.decimals, units.get(ref.quantity, "")))
+        rows.append(
+            Row(
+                ref.source,
+                case.id,
+                ref.quantity,
+                ref.printed,
+                computed,
+                verdict,
+                corrected,
+                note,
+                ref.decimals,
+                units.get(ref.quantity, ""),
+            )
+        )
     return rows
 
 

@@ -36,13 +36,17 @@ def result_to_dict(result: Result, problem: Any = None) -> dict[str, Any]:
     for name, value in result.quantities.items():
         out.setdefault(name, value)
     v = result.verification
-    out["verification"] = None if v is None else {
-        "passed": v.passed,
-        **{k: float(e) for k, e in v.errors.items()},
-        "tolerances": dict(v.tolerances),
-        "method": v.method,
-        "message": v.message,
-    }
+    out["verification"] = (
+        None
+        if v is None
+        else {
+            "passed": v.passed,
+            **{k: float(e) for k, e in v.errors.items()},
+            "tolerances": dict(v.tolerances),
+            "method": v.method,
+            "message": v.message,
+        }
+    )
     out["stats"] = dict(result.stats)
     if problem is not None and dataclasses.is_dataclass(problem):
         out["parameters"] = dataclasses.asdict(problem)

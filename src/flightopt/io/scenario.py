@@ -122,7 +122,7 @@ def from_dict(document: dict[str, Any]) -> Scenario:
     if not isinstance(document, dict):
         raise InvalidInputError("scenario", "must be a TOML table", document)
     kind = document.get("problem")
-    if kind not in PROBLEMS:
+    if not isinstance(kind, str) or kind not in PROBLEMS:
         kinds = ", ".join(f'"{k}"' for k in PROBLEMS)
         rule = "required" if kind is None else "unknown problem"
         raise InvalidInputError("problem", f"{rule}; one of {kinds}", kind)

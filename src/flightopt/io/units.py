@@ -6,9 +6,14 @@ A plain TOML number is taken as SI already. The unit registry is built on first 
 
 from __future__ import annotations
 
+import re
 from functools import cache
 
 from ..errors import InvalidInputError
+
+MAX_LENGTH = 100
+_SAFE_POWER = re.compile(r"[A-Za-z_]\s*(\*\*|\^)\s*[-+]?\d{1,2}(?![\d.*^])")
+_ANY_POWER = re.compile(r"\*\*|\^")
 
 
 @cache
@@ -26,17 +31,29 @@ def to_si(key: str, value: object, unit: str, what: str) -> object:
     """
     if not isinstance(value, str):
         return value
+    if len(value) > MAX_LENGTH or len(_ANY_POWER.findall(value)) != len(_SAFE_POWER.findall(value)):
+        # pint evaluates numbers exactly: "10**10**8" would run for minutes. Powers are
+        # allowed only on unit names, with small integer exponents ("m/s**2", "s^-1").
+        raise InvalidInputError(
+            key,
+            f'must be a number or a quantity with a unit like "12 {unit}"; powers '
+            "only on unit names (m/s**2)",
+            value,
+        )
     ureg = _registry()
     try:
         quantity = ureg.Quantity(value)
     except Exception:  # pint's parser raises many types for malformed text
         raise InvalidInputError(
-            key, f"must be a number or a quantity with a unit like \"12 {unit}\"", value
+            key, f'must be a number or a quantity with a unit like "12 {unit}"', value
         ) from None
     try:
         magnitude = quantity.to(unit).magnitude
     except Exception:
         raise InvalidInputError(key, f"must be {what} (convertible to {unit})", value) from None
-    if isinstance(magnitude, complex) or not isinstance(magnitude, int | float):
+    if isinstance(magnitude, bool) or not isinstance(magnitude, int | float):
         raise InvalidInputError(key, f"must be {what} (a single real number)", value)
-    return float(magnitude)
+    try:
+        return float(magnitude)
+    except OverflowError:
+        raise InvalidInputError(key, "must be a finite number", value) from None

@@ -18,16 +18,17 @@ def landing_figure(result: Result, title: str = "") -> Figure:
     """Four panels against time with the switch time marked; needs `result.trajectory`."""
     traj = result.trajectory
     if traj is None:
-        raise ValueError("this result has no trajectory to plot (status "
-                         f"{result.status.value}: {result.message})")
+        raise ValueError(
+            "this result has no trajectory to plot (status "
+            f"{result.status.value}: {result.message})"
+        )
     fig = Figure(figsize=(9, 6.5), layout="constrained")
     axes = fig.subplots(2, 2, sharex=True).ravel()
     t_switch = traj.events.get("switch")
     for ax, (name, label) in zip(axes, PANELS, strict=True):
         ax.plot(traj.t, traj[name], color="C0", lw=1.6)
         if t_switch is not None:
-            ax.axvline(t_switch, color="C3", ls="--", lw=1,
-                       label=f"switch t* = {t_switch:.4f} s")
+            ax.axvline(t_switch, color="C3", ls="--", lw=1, label=f"switch t* = {t_switch:.4f} s")
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)
     for ax in axes[2:]:

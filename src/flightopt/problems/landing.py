@@ -14,8 +14,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import ClassVar
 
-from ..models import drag, gravity, rocket
 from ..errors import InvalidInputError
+from ..models import drag, gravity, rocket
 from . import _validate as check
 
 EARTH_RADIUS = 6_371_000.0

@@ -20,8 +20,9 @@ _C10_ERRATUM = (
 
 def _moravec(constant_mass: bool, drag: float = 0.0) -> SoftLanding:
     return SoftLanding(
-        vehicle=Vehicle(mass=1.0, exhaust_velocity=1200.0, max_mass_flow=0.01,
-                        constant_mass=constant_mass),
+        vehicle=Vehicle(
+            mass=1.0, exhaust_velocity=1200.0, max_mass_flow=0.01, constant_mass=constant_mass
+        ),
         initial=InitialState(altitude=5000.0, velocity=0.0),
         environment=Environment(gravity=9.81, drag_coefficient=drag),
     )
@@ -29,8 +30,9 @@ def _moravec(constant_mass: bool, drag: float = 0.0) -> SoftLanding:
 
 def _resl(constant_mass: bool, drag: float = 0.0) -> SoftLanding:
     return SoftLanding(
-        vehicle=Vehicle(mass=1000.0, exhaust_velocity=1000.0, max_mass_flow=50.0,
-                        constant_mass=constant_mass),
+        vehicle=Vehicle(
+            mass=1000.0, exhaust_velocity=1000.0, max_mass_flow=50.0, constant_mass=constant_mass
+        ),
         initial=InitialState(altitude=11000.0, velocity=0.0),
         environment=Environment(gravity=9.81, drag_coefficient=drag),
     )
@@ -46,33 +48,51 @@ def _times(source, switch, final, correct_switch=None, correct_final=None, why="
 
 CASES: tuple[PublishedCase, ...] = (
     PublishedCase(
-        "moravec2011_tab4_1", "variable mass, no atmosphere", _moravec(False),
+        "moravec2011_tab4_1",
+        "variable mass, no atmosphere",
+        _moravec(False),
         _times(f"{MORAVEC}, Tab. 4.1", 17.2635, 51.7701),
         "soft_landing_moravec_variable.toml",
     ),
     PublishedCase(
-        "moravec2011_tab4_2", "constant mass, no atmosphere", _moravec(True),
-        _times(f"{MORAVEC}, Tab. 4.2", 15.4758, 84.7991,
-               correct_switch=13.6395, correct_final=74.7367, why=_C10_ERRATUM),
+        "moravec2011_tab4_2",
+        "constant mass, no atmosphere",
+        _moravec(True),
+        _times(
+            f"{MORAVEC}, Tab. 4.2",
+            15.4758,
+            84.7991,
+            correct_switch=13.6395,
+            correct_final=74.7367,
+            why=_C10_ERRATUM,
+        ),
         "soft_landing_moravec_constant.toml",
     ),
     PublishedCase(
-        "moravec2011_tab4_3", "constant mass, drag R·v², R = 1e-4 kg/m", _moravec(True, 1e-4),
+        "moravec2011_tab4_3",
+        "constant mass, drag R·v², R = 1e-4 kg/m",
+        _moravec(True, 1e-4),
         _times(f"{MORAVEC}, Tab. 4.3", 17.0561, 71.2611),
         "soft_landing_moravec_drag.toml",
     ),
     PublishedCase(
-        "resl2016_tab4_1", "constant mass, no atmosphere", _resl(True),
+        "resl2016_tab4_1",
+        "constant mass, no atmosphere",
+        _resl(True),
         _times(f"{RESL}, Tab. 4.1", 42.4571, 52.8205),
         "soft_landing_resl_constant.toml",
     ),
     PublishedCase(
-        "resl2016_tab4_2", "variable mass, no atmosphere", _resl(False),
+        "resl2016_tab4_2",
+        "variable mass, no atmosphere",
+        _resl(False),
         _times(f"{RESL}, Tab. 4.2", 43.2228, 51.1089),
         "soft_landing_resl_variable.toml",
     ),
     PublishedCase(
-        "resl2016_tab4_3", "constant mass, drag γ·v², γ = 0.03 kg/m", _resl(True, 0.03),
+        "resl2016_tab4_3",
+        "constant mass, drag γ·v², γ = 0.03 kg/m",
+        _resl(True, 0.03),
         _times(f"{RESL}, Tab. 4.3", 45.7007, 54.7140),
         "soft_landing_resl_drag.toml",
     ),

@@ -44,9 +44,15 @@ def reproduce_table(rows: Sequence[Row]) -> str:
     """A table of source, quantity, printed, computed, verdict; errata explained below."""
     header = ("source", "quantity", "published", "computed", "verdict")
     body = [
-        (r.source, r.quantity, f"{r.published:.{r.decimals}f}", _fmt(r.computed, r.decimals),
-         r.verdict if r.corrected is None else f"{r.verdict} (correct: "
-         f"{r.corrected:.{r.decimals}f})")
+        (
+            r.source,
+            r.quantity,
+            f"{r.published:.{r.decimals}f}",
+            _fmt(r.computed, r.decimals),
+            r.verdict
+            if r.corrected is None
+            else f"{r.verdict} (correct: {r.corrected:.{r.decimals}f})",
+        )
         for r in rows
     ]
     widths = [max(len(str(x)) for x in col) for col in zip(header, *body, strict=True)]

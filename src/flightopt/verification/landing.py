@@ -25,15 +25,24 @@ free-fall speed from it): about 1e4 times what the integration itself can resolv
 SAMPLES_PER_PHASE = 400
 
 
+class _Unintegrable(RuntimeError):
+    pass
+
+
 def _phase(problem, mass_flow, t0, t1, state0):
     if t1 <= t0:
         return None, np.asarray(state0, float)
     sol = solve_ivp(
-        lambda t, s: problem.rhs(t, s, mass_flow), (t0, t1), np.asarray(state0, float),
-        method=INTEGRATOR, rtol=RTOL, atol=ATOL, dense_output=True,
+        lambda t, s: problem.rhs(t, s, mass_flow),
+        (t0, t1),
+        np.asarray(state0, float),
+        method=INTEGRATOR,
+        rtol=RTOL,
+        atol=ATOL,
+        dense_output=True,
     )
     if not sol.success:
-        raise RuntimeError(f"re-simulation failed: {sol.message}")
+        raise _Unintegrable(f"solve_ivp failed on [{t0:.6g}, {t1:.6g}] s: {sol.message}")
     return sol, sol.y[:, -1]
 
 
@@ -44,8 +53,10 @@ def simulate(problem: SoftLanding, t_switch: float, t_final: float):
     fall, s1 = _phase(problem, 0.0, 0.0, t_switch, s0)
     burn, s2 = _phase(problem, veh.max_mass_flow, t_switch, t_final, s1)
     pieces, flows = [], []
-    for sol, t0, t1, u in ((fall, 0.0, t_switch, 0.0), (burn, t_switch, t_final,
-                                                       veh.max_mass_flow)):
+    for sol, t0, t1, u in (
+        (fall, 0.0, t_switch, 0.0),
+        (burn, t_switch, t_final, veh.max_mass_flow),
+    ):
         if sol is not None:
             t = np.linspace(t0, t1, SAMPLES_PER_PHASE)
             pieces.append((t, sol.sol(t)))
@@ -72,7 +83,7 @@ def simulate(problem: SoftLanding, t_switch: float, t_final: float):
 def scales(problem: SoftLanding) -> tuple[float, float]:
     """Length and speed scales: the energy height H + V²/(2g) and sqrt(2g·that)."""
     g = problem.environment.gravity
-    height = problem.initial.altitude + problem.initial.velocity ** 2 / (2 * g)
+    height = problem.initial.altitude + problem.initial.velocity**2 / (2 * g)
     height = max(height, 1e-3)
     return height, float(np.sqrt(2 * g * height))
 
@@ -89,9 +100,22 @@ def verify(problem: SoftLanding, result: Result) -> Verification:
     }
     if not (0 <= t_switch <= t_final and np.isfinite(t_final)):
         errors = dict.fromkeys(tol, float("nan"))
-        return Verification(False, errors, tol,
-                            f"inadmissible times t* = {t_switch:g} s, T = {t_final:g} s")
-    trajectory, end = simulate(problem, t_switch, t_final)
+        return Verification(
+            False, errors, tol, f"inadmissible times t* = {t_switch:g} s, T = {t_final:g} s"
+        )
+    try:
+        trajectory, end = simulate(problem, t_switch, t_final)
+    except _Unintegrable as exc:
+        errors = dict.fromkeys(tol, float("nan"))
+        m_final = result.quantities.get("final_mass", float("nan"))
+        return Verification(
+            False,
+            errors,
+            tol,
+            f"the re-simulation could not be carried out ({exc}); the final "
+            f"mass {m_final:.3g} kg is too close to 0 to fly: set "
+            "vehicle.dry_mass to the real empty mass",
+        )
     errors = {
         "altitude_error": abs(float(end[0])),
         "velocity_error": abs(float(end[1])),
@@ -100,11 +124,11 @@ def verify(problem: SoftLanding, result: Result) -> Verification:
     }
     failed = [k for k in tol if not errors[k] <= tol[k]]
     if failed:
-        words = "; ".join(f"{k.replace('_', ' ')} {errors[k]:.3g} > {tol[k]:.3g}"
-                          for k in failed)
+        words = "; ".join(f"{k.replace('_', ' ')} {errors[k]:.3g} > {tol[k]:.3g}" for k in failed)
         message = f"re-simulation of the controls misses the soft landing: {words}"
     else:
-        message = (f"re-simulated touchdown: |y(T)| = {errors['altitude_error']:.2g} m, "
-                   f"|v(T)| = {errors['velocity_error']:.2g} m/s")
-    return Verification(not failed, errors, tol, message, f"solve_ivp {INTEGRATOR}",
-                        trajectory)
+        message = (
+            f"re-simulated touchdown: |y(T)| = {errors['altitude_error']:.2g} m, "
+            f"|v(T)| = {errors['velocity_error']:.2g} m/s"
+        )
+    return Verification(not failed, errors, tol, message, f"solve_ivp {INTEGRATOR}", trajectory)

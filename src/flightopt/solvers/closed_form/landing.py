@@ -42,8 +42,16 @@ def solve_batch(
     arrays = np.broadcast_arrays(
         *map(
             np.asarray,
-            (altitude, velocity, mass, exhaust_velocity, max_mass_flow, gravity,
-             drag_coefficient, dry_mass),
+            (
+                altitude,
+                velocity,
+                mass,
+                exhaust_velocity,
+                max_mass_flow,
+                gravity,
+                drag_coefficient,
+                dry_mass,
+            ),
         )
     )
     H, V, m0, k, alpha, g, R, dry = (a.astype(float) for a in arrays)
@@ -87,8 +95,7 @@ def applies(problem: SoftLanding) -> str | None:
 
 def infeasibility_reason(problem: SoftLanding, code: int, propellant_needed: float) -> str:
     """The physical reason, in words a user can act on, for a non-zero outcome code."""
-    veh, env, init = problem.vehicle, problem.environment, problem.initial
-    g = env.gravity
+    veh, g = problem.vehicle, problem.environment.gravity
     if code == codes.LOW_THRUST:
         ratio = veh.max_thrust / (veh.mass * g)
         return (

@@ -4,13 +4,18 @@ For a trial switch time t* the flight is integrated (free fall, then full thrust
 the residual is how far the burn misses a soft landing:
 
 - the altitude where the burn brings the rocket to rest, if it stops above the ground;
-- −v²/(2g) of the touchdown speed v, if it hits the ground still moving.
+- −v²/(2g) of the touchdown speed v, if it hits the ground still moving (or burns out
+  while still falling).
 
 Both tend to 0 at a soft landing, so r(t*) is continuous, and it decreases with t*
 (a later switch stops lower). The bracket comes from the physics, not from a guess:
-r(0) ≥ 0 unless the rocket is already below the stopping curve (then no switch time
-works: infeasible), and r < 0 at the moment the free fall reaches the ground. Brent's
-method finds the unique root in between.
+r(0) ≥ 0 unless even an immediate burn cannot stop in time (then no switch time works:
+infeasible), and r < 0 at the moment the free fall reaches the ground. Brent's method
+finds the unique root in between.
+
+The burn ends when the mass reaches the dry mass. When that is what makes the landing
+impossible, a second shooting without the limit measures the propellant it would need,
+so the message can say how much is missing.
 """
 
 from __future__ import annotations
@@ -27,89 +32,162 @@ METHOD = "shooting"
 XTOL = 1e-13
 
 
+class _NoSolution(Exception):
+    """Raised inside the shooting with the status and the message for the user."""
+
+    def __init__(self, status: Status, message: str) -> None:
+        super().__init__(message)
+        self.status = status
+
+
 def applies(problem: SoftLanding) -> str | None:
     return None
 
 
-def _fail(problem, status, message, start, **stats):
-    stats["wall_time"] = time.perf_counter() - start
-    return Result(problem.kind, METHOD, status, message, stats=stats)
-
-
-def solve(problem: SoftLanding) -> Result:
-    start = time.perf_counter()
-    veh, env, init = problem.vehicle, problem.environment, problem.initial
-    g0 = env.gravity
+def _precheck(problem: SoftLanding) -> None:
+    veh, init = problem.vehicle, problem.initial
     if init.altitude == 0 and init.velocity == 0:
-        return _fail(problem, Status.INFEASIBLE,
-                     "already at rest on the ground (altitude 0, velocity 0): there is no descent",
-                     start)
-    if veh.constant_mass and veh.max_thrust <= veh.mass * g0:
-        ratio = veh.max_thrust / (veh.mass * g0)
-        return _fail(problem, Status.INFEASIBLE,
-                     f"thrust-to-weight ratio {ratio:.3g} < 1: a constant-mass rocket cannot "
-                     "stop; raise vehicle.max_mass_flow or vehicle.exhaust_velocity", start)
+        raise _NoSolution(
+            Status.INFEASIBLE,
+            "already at rest on the ground (altitude 0, velocity 0): there is no descent",
+        )
+    if veh.constant_mass and veh.max_thrust <= veh.mass * problem.environment.gravity:
+        ratio = veh.max_thrust / (veh.mass * problem.environment.gravity)
+        raise _NoSolution(
+            Status.INFEASIBLE,
+            f"thrust-to-weight ratio {ratio:.3g} < 1: a constant-mass rocket cannot stop; "
+            "raise vehicle.max_mass_flow or vehicle.exhaust_velocity",
+        )
 
-    nfev = 0
 
-    def residual(t_switch: float) -> float:
-        nonlocal nfev
-        fall = flight.free_fall(problem, t_switch)
-        end = flight.burn(problem, fall.t, fall.state)
-        nfev += fall.nfev + end.nfev
+class _Shooting:
+    """The residual r(t*) for one problem and one lower mass limit, counting evaluations."""
+
+    def __init__(self, problem: SoftLanding, floor_mass: float | None) -> None:
+        self.problem, self.floor_mass, self.nfev = problem, floor_mass, 0
+
+    def flight(self, t_switch: float) -> flight.PhaseEnd:
+        fall = flight.free_fall(self.problem, t_switch)
+        end = flight.burn(self.problem, fall.t, fall.state, self.floor_mass)
+        self.nfev += fall.nfev + end.nfev
+        return end
+
+    def residual(self, t_switch: float) -> float:
+        end = self.flight(t_switch)
         y, v = float(end.state[0]), float(end.state[1])
-        if end.reason == "ground":
-            return -v * v / (2 * g0)
         if end.reason == "stop" or v > 0:
             return y
-        # Burnt its whole mass while still falling: the switch came too late.
-        return -max(v * v / (2 * g0), 1e-300)
+        # Landed moving, or burnt out while falling: the switch came too late.
+        return -max(v * v / (2 * self.problem.environment.gravity), 1e-300)
 
+    def switch_time(self, t_ground: float) -> float:
+        """The root of r on [0, t_ground]; `_NoSolution` if r(0) < 0 or no bracket."""
+        r0 = self.residual(0.0)
+        if r0 < 0:
+            raise _NoSolution(Status.INFEASIBLE, "no switch time: an immediate burn fails")
+        if r0 == 0:
+            return 0.0
+        r_ground = self.residual(t_ground)
+        if not r_ground < 0:
+            raise _NoSolution(
+                Status.SOLVER_FAILED,
+                f"could not bracket the switch time: a burn started at touchdown "
+                f"(t = {t_ground:.6g} s) leaves residual {r_ground:.3g} ≥ 0; the "
+                "scenario is probably degenerate (altitude or speeds near 0)",
+            )
+        t_switch, info = brentq(
+            self.residual,
+            0.0,
+            t_ground,
+            xtol=XTOL,
+            rtol=8.9e-16,
+            maxiter=200,
+            full_output=True,
+            disp=False,
+        )
+        if not info.converged:
+            raise _NoSolution(
+                Status.SOLVER_FAILED,
+                f"Brent's method did not converge on the switch time ({info.flag})",
+            )
+        return float(t_switch)
+
+
+def _propellant_shortage(problem: SoftLanding, t_ground: float) -> str:
+    """The message when the dry mass is what forbids the landing: shoot again without
+    the limit to measure the propellant a landing needs."""
+    unlimited = _Shooting(problem, None)
+    try:
+        needed = float(unlimited.flight(unlimited.switch_time(t_ground)).state[2])
+        need = f"needs {needed:.4g} kg of propellant"
+    except (_NoSolution, flight.IntegrationFailed):
+        need = "needs more propellant than it has"
+    return f"{need}, has {problem.vehicle.propellant:.4g} kg (vehicle.mass − vehicle.dry_mass)"
+
+
+def _why_no_switch(problem: SoftLanding, limited: _Shooting, t_ground: float) -> str:
+    """The reason an immediate burn fails: too little propellant, or too low and fast."""
+    if limited.flight(0.0).reason == "exhausted":
+        return _propellant_shortage(problem, t_ground)
+    speed = flight.immediate_burn_impact_speed(problem)
+    return (
+        "already below the stopping curve at t = 0: start the burn immediately and it "
+        f"still reaches the ground at {speed:.3g} m/s"
+    )
+
+
+def _solve(problem: SoftLanding) -> tuple[dict[str, float], int]:
+    _precheck(problem)
     ground = flight.free_fall(problem)
     if ground.reason != "ground":
-        return _fail(problem, Status.INFEASIBLE,
-                     "never falls back to the ground (initial velocity above escape speed)",
-                     start)
-    r0 = residual(0.0)
-    if r0 < 0:
-        speed = flight.immediate_burn_impact_speed(problem)
-        return _fail(problem, Status.INFEASIBLE,
-                     "already below the stopping curve at t = 0: start the burn immediately "
-                     f"and it still reaches the ground at {speed:.3g} m/s", start, nfev=nfev)
-    if r0 == 0:
-        t_switch = 0.0
-    else:
-        r_ground = residual(ground.t)
-        if not r_ground < 0:
-            return _fail(problem, Status.SOLVER_FAILED,
-                         f"could not bracket the switch time: a burn started at touchdown "
-                         f"(t = {ground.t:.6g} s) leaves residual {r_ground:.3g} ≥ 0; the "
-                         "scenario is probably degenerate (altitude or speeds near 0)",
-                         start, nfev=nfev)
-        t_switch, info = brentq(residual, 0.0, ground.t, xtol=XTOL, rtol=8.9e-16,
-                                maxiter=200, full_output=True, disp=False)
-        if not info.converged:
-            return _fail(problem, Status.SOLVER_FAILED,
-                         f"Brent's method did not converge on the switch time ({info.flag})",
-                         start, nfev=nfev)
-    fall = flight.free_fall(problem, t_switch)
-    end = flight.burn(problem, fall.t, fall.state)
+        raise _NoSolution(
+            Status.INFEASIBLE,
+            "never falls back to the ground (initial velocity above escape speed)",
+        )
+    veh = problem.vehicle
+    shooting = _Shooting(problem, veh.dry_mass)
+    try:
+        t_switch = shooting.switch_time(ground.t)
+    except _NoSolution as exc:
+        if exc.status is Status.INFEASIBLE:
+            raise _NoSolution(exc.status, _why_no_switch(problem, shooting, ground.t)) from None
+        raise
+    end = shooting.flight(t_switch)
+    if end.reason == "exhausted":
+        # r jumps from > 0 (stops in the air) to < 0 (burns out): the root is that jump.
+        raise _NoSolution(Status.INFEASIBLE, _propellant_shortage(problem, ground.t))
     if end.reason not in ("stop", "ground"):
-        return _fail(problem, Status.SOLVER_FAILED,
-                     f"the burn from t* = {t_switch:.6g} s ended by '{end.reason}', not at "
-                     "touchdown; the shooting bracket was not valid", start, nfev=nfev)
+        raise _NoSolution(
+            Status.SOLVER_FAILED,
+            f"the burn from t* = {t_switch:.6g} s ended by '{end.reason}', not "
+            "at touchdown; the shooting bracket was not valid",
+        )
     used = float(end.state[2])
-    if used > veh.propellant:
-        return _fail(problem, Status.INFEASIBLE,
-                     f"needs {used:.4g} kg of propellant, has {veh.propellant:.4g} kg "
-                     "(vehicle.mass − vehicle.dry_mass)", start, nfev=nfev)
     values = {
-        "switch_time": float(t_switch),
+        "switch_time": t_switch,
         "final_time": end.t,
         "final_mass": veh.mass - used,
         "propellant_used": used,
         "burn_time": end.t - t_switch,
     }
-    stats = {"wall_time": time.perf_counter() - start, "nfev": nfev}
-    message = "shooting on the switch time (DOP853 with event detection, Brent)"
-    return Result(problem.kind, METHOD, Status.UNVERIFIED, message, values, stats=stats)
+    return values, shooting.nfev
+
+
+def solve(problem: SoftLanding) -> Result:
+    start = time.perf_counter()
+    try:
+        values, nfev = _solve(problem)
+    except _NoSolution as exc:
+        status, message, stats = exc.status, str(exc), {}
+    except flight.IntegrationFailed as exc:
+        status, stats = Status.SOLVER_FAILED, {}
+        message = (
+            f"{exc}; the burn may need almost the whole mass (final mass near 0): "
+            "set vehicle.dry_mass to the real empty mass"
+        )
+    else:
+        stats = {"wall_time": time.perf_counter() - start, "nfev": nfev}
+        message = "shooting on the switch time (DOP853 with event detection, Brent)"
+        return Result(problem.kind, METHOD, Status.UNVERIFIED, message, values, stats=stats)
+    stats["wall_time"] = time.perf_counter() - start
+    return Result(problem.kind, METHOD, status, message, stats=stats)

@@ -2,8 +2,7 @@
 
 The state is (y, v, p): altitude (m), velocity (m/s, up positive), propellant burnt
 (kg). The right-hand side is `SoftLanding.rhs`, the same physics the closed forms solve.
-The dry mass is not enforced here: the shooting finds the burn first and compares the
-propellant it needs with what the vehicle has.
+A burn may be limited to a floor mass (the dry mass); see `burn`.
 """
 
 from __future__ import annotations
@@ -20,6 +19,10 @@ ATOL = 1e-12
 METHOD = "DOP853"
 NEVER = 1e9
 """Upper end of a free-fall integration (s): a terminal event ends it long before."""
+
+
+class IntegrationFailed(RuntimeError):
+    """solve_ivp gave up (typically: the mass is burnt down to almost nothing)."""
 
 
 @dataclass(frozen=True)
@@ -58,11 +61,16 @@ _stop.direction = 1
 
 def _run(problem, mass_flow, t0, state0, t_end, events) -> PhaseEnd:
     sol = solve_ivp(
-        _rhs(problem, mass_flow), (t0, t_end), np.asarray(state0, float), method=METHOD,
-        rtol=RTOL, atol=ATOL, events=[e for _, e in events],
+        _rhs(problem, mass_flow),
+        (t0, t_end),
+        np.asarray(state0, float),
+        method=METHOD,
+        rtol=RTOL,
+        atol=ATOL,
+        events=[e for _, e in events],
     )
     if sol.status == -1:
-        raise RuntimeError(f"integration failed: {sol.message}")
+        raise IntegrationFailed(f"the integration from t = {t0:.6g} s failed: {sol.message}")
     for (name, _), t_ev, y_ev in zip(events, sol.t_events, sol.y_events, strict=True):
         if len(t_ev):
             return PhaseEnd(name, float(t_ev[0]), y_ev[0], sol.nfev)
@@ -80,35 +88,40 @@ def free_fall(problem: SoftLanding, t_end: float = NEVER) -> PhaseEnd:
     return _run(problem, 0.0, 0.0, initial_state(problem), t_end, [("ground", _ground)])
 
 
-def burn(problem: SoftLanding, t0: float, state0) -> PhaseEnd:
-    """Full thrust from (t0, state0) until the rocket stops, lands, or runs out of mass.
+def burn(problem: SoftLanding, t0: float, state0, floor_mass: float | None) -> PhaseEnd:
+    """Full thrust from (t0, state0) until the rocket stops, lands, or burns out.
 
-    With variable mass the burn may consume the whole initial mass (the dry mass is
-    checked afterwards). With constant mass the mass never limits the burn; it ends
-    within |v|/(a_T − g0) + a margin, since the net deceleration is at least a_T − g0
-    (the caller has checked that it is positive).
+    The burn ends ("exhausted") when the mass m0 − p reaches `floor_mass` (the dry mass).
+    `floor_mass=None` lifts the limit, to measure how much propellant a landing would
+    need: with variable mass the burn may then go on until just short of zero mass;
+    with constant mass (the mass does not enter the dynamics) it goes on until the
+    rocket stops or lands, which happens within |v|/(a_T − g0) plus a margin (the caller
+    has checked that a_T > g0).
     """
     veh = problem.vehicle
     state0 = np.asarray(state0, float)
     if state0[0] <= 0 and state0[1] < 0:
         return PhaseEnd("ground", t0, state0, 0)
     events = [("stop", _stop), ("ground", _ground)]
-    if veh.constant_mass:
+    if floor_mass is None and veh.constant_mass:
         brake = veh.max_thrust / veh.mass - problem.environment.gravity
         t_end = t0 + 2 * (abs(state0[1]) + 1.0) / brake + 1.0
     else:
-        remaining = veh.mass * (1 - 1e-9) - state0[2]
+        # Never burn quite to zero mass, where the acceleration αk/m diverges.
+        floor = max(veh.mass * 1e-9, floor_mass or 0.0)
+        remaining = veh.mass - floor - state0[2]
 
         def exhausted(t, s):
             return remaining - (s[2] - state0[2])
 
         exhausted.terminal = True
         events.append(("exhausted", exhausted))
-        t_end = t0 + max(remaining, 0.0) / veh.max_mass_flow
+        # A little beyond the burn-out, so that the event fires inside the interval.
+        t_end = t0 + max(remaining, 0.0) / veh.max_mass_flow * (1 + 1e-6) + 1e-9
     return _run(problem, veh.max_mass_flow, t0, state0, t_end, events)
 
 
 def immediate_burn_impact_speed(problem: SoftLanding) -> float:
     """Speed (m/s) at which a full burn from t = 0 meets the ground (0 if it stops first)."""
-    end = burn(problem, 0.0, initial_state(problem))
+    end = burn(problem, 0.0, initial_state(problem), None)
     return abs(float(end.state[1])) if end.reason == "ground" else 0.0
