@@ -10,8 +10,12 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def test_landing_benchmark_quick_run_finds_no_failures():
-    out = subprocess.run([sys.executable, str(ROOT / "bench" / "landing.py"), "--quick"],
-                         capture_output=True, text=True, timeout=300)
+    out = subprocess.run(
+        [sys.executable, str(ROOT / "bench" / "landing.py"), "--quick"],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert out.returncode == 0, out.stderr
     assert "fsolve (seeds)" in out.stdout
     batch_rows = [line for line in out.stdout.splitlines() if "solve_batch" in line]

@@ -18,9 +18,17 @@ EXAMPLE = ROOT / "examples" / "soft_landing_resl_variable.toml"
 def test_solve_prints_the_answer_and_verification(capsys):
     assert main(["solve", str(EXAMPLE)]) == 0
     out = capsys.readouterr().out
-    for text in ("switch time t*", "43.222803", "landing time T", "51.108898",
-                 "final mass", "605.695264", "propellant used", "394.304736",
-                 "verification: passed"):
+    for text in (
+        "switch time t*",
+        "43.222803",
+        "landing time T",
+        "51.108898",
+        "final mass",
+        "605.695264",
+        "propellant used",
+        "394.304736",
+        "verification: passed",
+    ):
         assert text in out
 
 
@@ -87,7 +95,10 @@ def test_reproduce_text_table(capsys):
 
 def test_installed_command_runs():
     """The console script and `python -m flightopt` both exist and work."""
-    out = subprocess.run([sys.executable, "-m", "flightopt", "solve", str(EXAMPLE), "--json"],
-                         capture_output=True, text=True)
+    out = subprocess.run(
+        [sys.executable, "-m", "flightopt", "solve", str(EXAMPLE), "--json"],
+        capture_output=True,
+        text=True,
+    )
     assert out.returncode == 0, out.stderr
     assert json.loads(out.stdout)["status"] == "success"

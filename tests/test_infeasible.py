@@ -13,30 +13,34 @@ from flightopt.cli import main
 
 def _landing(k=1200.0, dry=0.0, constant=False, H=5000.0, V=0.0, drag=0.0):
     return SoftLanding(
-        vehicle=Vehicle(mass=1.0, exhaust_velocity=k, max_mass_flow=0.01, dry_mass=dry,
-                        constant_mass=constant),
+        vehicle=Vehicle(
+            mass=1.0, exhaust_velocity=k, max_mass_flow=0.01, dry_mass=dry, constant_mass=constant
+        ),
         initial=InitialState(altitude=H, velocity=V),
         environment=Environment(drag_coefficient=drag),
     )
 
 
 RESL_CONSTANT_LOW_FAST = SoftLanding(
-    vehicle=Vehicle(mass=1000.0, exhaust_velocity=1000.0, max_mass_flow=50.0,
-                    constant_mass=True),
+    vehicle=Vehicle(mass=1000.0, exhaust_velocity=1000.0, max_mass_flow=50.0, constant_mass=True),
     initial=InitialState(altitude=100.0, velocity=-200.0),
 )
 
 CASES = {
     # seed 001 with k halved, constant mass: αk/(m0 g) = 6/9.81
-    "low_thrust": (_landing(k=600.0, constant=True),
-                   "thrust-to-weight ratio 0.612 < 1: a constant-mass rocket cannot stop"),
+    "low_thrust": (
+        _landing(k=600.0, constant=True),
+        "thrust-to-weight ratio 0.612 < 1: a constant-mass rocket cannot stop",
+    ),
     # seed 001 Tab. 4.1 burns 0.3451 kg; with a 0.8 kg dry mass only 0.2 kg is there
     "propellant": (_landing(dry=0.8), "needs 0.3451 kg of propellant, has 0.2 kg"),
     # 200 m/s down at 100 m: an immediate burn (B = 40.19 m/s²) meets the ground at
     # sqrt(200² − 2·40.19·100) = 178.8 m/s
-    "below_curve": (RESL_CONSTANT_LOW_FAST,
-                    "already below the stopping curve at t = 0: start the burn immediately "
-                    "and it still reaches the ground at 179 m/s"),
+    "below_curve": (
+        RESL_CONSTANT_LOW_FAST,
+        "already below the stopping curve at t = 0: start the burn immediately "
+        "and it still reaches the ground at 179 m/s",
+    ),
     "at_rest": (_landing(H=0.0), "already at rest on the ground"),
 }
 
@@ -54,8 +58,10 @@ def test_infeasible_reason(name, method):
 @pytest.mark.parametrize("method", ["closed-form", "shooting"])
 def test_below_curve_with_drag_and_variable_mass(method):
     """The impact speed in the message is the one an immediate burn really reaches."""
-    for problem in (_landing(H=50.0, V=-150.0, constant=True, drag=1e-4),
-                    _landing(H=50.0, V=-150.0)):
+    for problem in (
+        _landing(H=50.0, V=-150.0, constant=True, drag=1e-4),
+        _landing(H=50.0, V=-150.0),
+    ):
         result = flightopt.solve(problem, method=method)
         assert result.status is Status.INFEASIBLE
         assert "below the stopping curve" in result.message

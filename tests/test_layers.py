@@ -82,8 +82,10 @@ def test_imports_point_down(path, top):
         if target not in RANK:
             bad.append(f"line {line}: {module} is not a flightopt module with a layer")
         elif RANK[target] > RANK[top]:
-            bad.append(f"line {line}: {top} (layer {RANK[top]}) imports {target} "
-                       f"(layer {RANK[target]}) above it")
+            bad.append(
+                f"line {line}: {top} (layer {RANK[top]}) imports {target} "
+                f"(layer {RANK[target]}) above it"
+            )
         elif RANK[target] == RANK[top]:
             bad.append(f"line {line}: {top} imports its sibling {target}")
     assert not bad, f"{path.relative_to(SRC)}:\n" + "\n".join(bad)
@@ -94,6 +96,5 @@ def test_import_flightopt_does_not_load_matplotlib():
     import sys
 
     code = "import sys, flightopt; print('matplotlib' in sys.modules)"
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                         check=True)
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"

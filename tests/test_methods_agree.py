@@ -43,12 +43,18 @@ def scenarios(draw, variant):
     if variant == "constant-mass-drag":
         drag = m0 * draw(st.floats(1e-7, 1e-3))
     return SoftLanding(
-        vehicle=Vehicle(mass=m0, exhaust_velocity=k, max_mass_flow=alpha,
-                        dry_mass=draw(st.sampled_from([0.0, 0.3 * m0, 0.8 * m0])),
-                        constant_mass=variant != "variable-mass"),
+        vehicle=Vehicle(
+            mass=m0,
+            exhaust_velocity=k,
+            max_mass_flow=alpha,
+            dry_mass=draw(st.sampled_from([0.0, 0.3 * m0, 0.8 * m0])),
+            constant_mass=variant != "variable-mass",
+        ),
         # Centimetre and mm/s resolution, as a user writes them: no subnormal altitudes.
-        initial=InitialState(altitude=round(draw(st.floats(0.0, 20000.0)), 2),
-                             velocity=round(draw(st.floats(-300.0, 100.0)), 3)),
+        initial=InitialState(
+            altitude=round(draw(st.floats(0.0, 20000.0)), 2),
+            velocity=round(draw(st.floats(-300.0, 100.0)), 3),
+        ),
         environment=Environment(gravity=g, drag_coefficient=drag),
     )
 

@@ -45,14 +45,29 @@ def test_inverse_square_gravity():
 
 def test_models_evaluate_on_casadi_symbols():
     """Collocation (a later issue) builds its NLP from these same functions."""
-    m, u, phi, theta, vx, vy, h = (ca.SX.sym(n) for n in "m u phi theta vx vy h".split())
-    acc = rocket.acceleration_3d(m, u, 1000.0, phi, theta, gravity.inverse_square(h, 9.81, 6e6),
-                                 drag.force_vector((vx, vy, 0 * vx), h, 0.1, 1e-4))
+    m, u, phi, theta, vx, vy, h = (
+        ca.SX.sym(n) for n in ("m", "u", "phi", "theta", "vx", "vy", "h")
+    )
+    acc = rocket.acceleration_3d(
+        m,
+        u,
+        1000.0,
+        phi,
+        theta,
+        gravity.inverse_square(h, 9.81, 6e6),
+        drag.force_vector((vx, vy, 0 * vx), h, 0.1, 1e-4),
+    )
     f = ca.Function("f", [m, u, phi, theta, vx, vy, h], list(acc))
     args = (2.0, 0.5, 0.3, 1.2, 10.0, -20.0, 500.0)
     numeric = rocket.acceleration_3d(
-        2.0, 0.5, 1000.0, 0.3, 1.2, gravity.inverse_square(500.0, 9.81, 6e6),
-        drag.force_vector((10.0, -20.0, 0.0), 500.0, 0.1, 1e-4))
+        2.0,
+        0.5,
+        1000.0,
+        0.3,
+        1.2,
+        gravity.inverse_square(500.0, 9.81, 6e6),
+        drag.force_vector((10.0, -20.0, 0.0), 500.0, 0.1, 1e-4),
+    )
     assert [float(x) for x in f(*args)] == pytest.approx(list(numeric), rel=1e-14)
 
 
@@ -62,4 +77,5 @@ def test_soft_landing_rhs_on_casadi_symbols_matches_numpy():
     rhs = ca.Function("rhs", [y, v, p], list(problem.rhs(0.0, (y, v, p), 0.01)))
     state = (1000.0, -50.0, 0.1)
     assert [float(x) for x in rhs(*state)] == pytest.approx(
-        [float(x) for x in problem.rhs(0.0, state, 0.01)], rel=1e-15)
+        [float(x) for x in problem.rhs(0.0, state, 0.01)], rel=1e-15
+    )

@@ -51,8 +51,10 @@ def test_readme_quoted_infeasibility_messages_are_produced():
     from test_infeasible import CASES  # the scenarios behind the README's messages
 
     produced = [flightopt.solve(problem).message for problem, _ in CASES.values()]
-    quoted = re.findall(r"\*([^*]+)\*", README.split("Neither needs a starting guess")[1]
-                        .split("### Scenario files")[0])
+    quoted = re.findall(
+        r"\*([^*]+)\*",
+        README.split("Neither needs a starting guess")[1].split("### Scenario files")[0],
+    )
     assert len(quoted) == 3
     for quote in quoted:
         quote = " ".join(quote.split())

@@ -17,8 +17,13 @@ CASE = CASES[0]  # seed 001 Tab. 4.1
 
 
 def _claim(t_switch, t_final):
-    return Result("soft-landing", "test", Status.UNVERIFIED, "hand-made answer",
-                  {"switch_time": t_switch, "final_time": t_final})
+    return Result(
+        "soft-landing",
+        "test",
+        Status.UNVERIFIED,
+        "hand-made answer",
+        {"switch_time": t_switch, "final_time": t_final},
+    )
 
 
 def test_exact_answer_passes():

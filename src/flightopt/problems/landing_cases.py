@@ -18,24 +18,25 @@ _C10_ERRATUM = (
 )
 
 
-def _moravec(constant_mass: bool, drag: float = 0.0) -> SoftLanding:
+def _landing(m0, k, alpha, H, constant_mass, drag=0.0) -> SoftLanding:
+    """A seed case: from rest at altitude H, g = 9.81 m/s², drag R·v² (R = `drag`)."""
     return SoftLanding(
         vehicle=Vehicle(
-            mass=1.0, exhaust_velocity=1200.0, max_mass_flow=0.01, constant_mass=constant_mass
+            mass=m0, exhaust_velocity=k, max_mass_flow=alpha, constant_mass=constant_mass
         ),
-        initial=InitialState(altitude=5000.0, velocity=0.0),
+        initial=InitialState(altitude=H, velocity=0.0),
         environment=Environment(gravity=9.81, drag_coefficient=drag),
     )
+
+
+def _moravec(constant_mass: bool, drag: float = 0.0) -> SoftLanding:
+    """Seed 001 Tab. 4.1–4.3: m0 = 1 kg, k = 1200 m/s, α = 0.01 kg/s, H = 5000 m."""
+    return _landing(1.0, 1200.0, 0.01, 5000.0, constant_mass, drag)
 
 
 def _resl(constant_mass: bool, drag: float = 0.0) -> SoftLanding:
-    return SoftLanding(
-        vehicle=Vehicle(
-            mass=1000.0, exhaust_velocity=1000.0, max_mass_flow=50.0, constant_mass=constant_mass
-        ),
-        initial=InitialState(altitude=11000.0, velocity=0.0),
-        environment=Environment(gravity=9.81, drag_coefficient=drag),
-    )
+    """Seed 002 Tab. 4.1–4.3: m0 = 1000 kg, u = 1000 m/s, K = 50 kg/s, H = 11000 m."""
+    return _landing(1000.0, 1000.0, 50.0, 11000.0, constant_mass, drag)
 
 
 def _times(source, switch, final, correct_switch=None, correct_final=None, why=""):
