@@ -9,7 +9,7 @@ ends at rest on the ground starts from a state whose specific energy e = v²/2 +
 (c is the initial weight-to-thrust ratio). The free fall keeps e0 = V²/2 + gH, so the
 switch solves φ(L) = e0/k². φ'(L) = L (1 − c e^{−L}) and φ is convex where it increases
 (L > L1 = max(0, ln c)), and negative on (0, L1]: the root is unique and Newton's method
-started above it, at L0 = sqrt(2(e0/k² + c)) where φ(L0) ≥ e0/k², descends to it
+started above it (at an explicit upper bound, see `log_mass_ratio`) descends to it
 monotonically. No starting guess is needed and no spurious root can be found — the
 seeds instead eliminated t* with eq. (4.11) and searched T with the secant method from
 a hand-picked interval.
@@ -33,8 +33,15 @@ def _phi(L, c):
 
 
 def log_mass_ratio(q, c):
-    """The root L > max(0, ln c) of φ(L) = q (q = e0/k² > 0), elementwise."""
-    L = np.sqrt(2.0 * (q + c))
+    """The root L > max(0, ln c) of φ(L) = q (q = e0/k² > 0), elementwise.
+
+    Start from an upper bound of the root, so that Newton descends monotonically:
+    φ(L) ≥ L²/2 − c gives sqrt(2(q + c)); since 1 − (1 + L)e^{−L} ≤ L²/2, also
+    φ(L) ≥ (1 − c)L²/2, which gives the tighter sqrt(2q/(1 − c)) when c < 1.
+    """
+    with np.errstate(divide="ignore", invalid="ignore"):
+        tight = np.where(c < 1, np.sqrt(2.0 * q / (1.0 - c)), np.inf)
+    L = np.minimum(np.sqrt(2.0 * (q + c)), tight)
     for _ in range(MAX_NEWTON_STEPS):
         f, df = _phi(L, c)
         step = (f - q) / df
