@@ -85,3 +85,8 @@ def test_trajectory_is_the_re_simulated_flight():
     burning = traj.t > result["switch_time"]
     assert (traj["thrust"][burning] == 0.01 * 1200).all()
     assert (traj["thrust"][traj.t < result["switch_time"]] == 0).all()
+
+
+def test_a_success_cannot_be_built_without_a_passed_verification():
+    with pytest.raises(ValueError, match="passed verification"):
+        Result("soft-landing", "test", Status.SUCCESS, "claimed", {"switch_time": 1.0})

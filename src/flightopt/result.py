@@ -87,6 +87,10 @@ class Result:
     stats: Mapping[str, float] = field(default_factory=dict)
     """Solver statistics: iterations, function evaluations, wall time."""
 
+    def __post_init__(self) -> None:
+        if self.status is Status.SUCCESS and not (self.verification and self.verification.passed):
+            raise ValueError("a Result can be a success only with a passed verification")
+
     @property
     def success(self) -> bool:
         return self.status is Status.SUCCESS
