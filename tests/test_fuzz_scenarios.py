@@ -268,9 +268,8 @@ def solvable_looking_soft_landings(draw) -> dict:
     vehicle = {
         "mass": draw(_written(mass, "t", 1e-3)),
         "exhaust_velocity": draw(_quantity(100.0, 5e3, "km/s", 1e-3)),
-        # At most the whole mass in 1 s: burning out within milliseconds makes the shooting
-        # take minutes.
-        "max_mass_flow": draw(_written(mass * draw(st.floats(1e-4, 1.0)), "kg/s", 1.0)),
+        # Up to ten times the whole mass per second.
+        "max_mass_flow": draw(_written(mass * draw(st.floats(1e-4, 10.0)), "kg/s", 1.0)),
         "constant_mass": draw(st.booleans()),
     }
     if draw(st.booleans()):
@@ -282,9 +281,9 @@ def solvable_looking_soft_landings(draw) -> dict:
     if draw(st.booleans()):
         environment["planet_radius"] = draw(_quantity(1e5, 1e7, "km", 1e-3))
     if draw(st.booleans()):
-        # c/m at most 1e-4 1/m (the published cases have up to 1e-4): a lighter or draggier
-        # rocket falls at a few m/s for hours, which takes the shooting minutes to integrate.
-        c = mass * draw(st.floats(0.0, 1e-4))
+        # c/m up to 1e-2 1/m (the published cases have up to 1e-4): such a rocket falls at
+        # a few m/s for hours, a stiff problem (the solvers switch to implicit integrators).
+        c = mass * draw(st.floats(0.0, 1e-2))
         environment["drag_coefficient"] = draw(_written(c, "kg/m", 1.0))
     if draw(st.booleans()):
         environment["drag_decay"] = draw(_quantity(0.0, 1e-3, "1/km", 1e3))

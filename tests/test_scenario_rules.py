@@ -147,7 +147,7 @@ RULES = [
     ),
     pytest.param(
         scenario({"initial.altitude": '"nan m"'}),
-        f"initial.altitude: {NOT_FINITE} (got nan)",
+        "initial.altitude: must be a number or a quantity with a unit like \"12 m\" (got 'nan m')",
         id="string-nan-with-unit",
     ),
     pytest.param(
@@ -299,26 +299,25 @@ RULES = [
     ),
     pytest.param(
         scenario({"vehicle.mass": '"10**400 kg"'}),
-        'vehicle.mass: must be a number or a quantity with a unit like "12 kg"; powers only '
-        "on unit names (m/s**2) (got '10**400 kg')",
+        'vehicle.mass: must be a number or a quantity with a unit like "12 kg" '
+        "(got '10**400 kg')",
         id="power-on-a-number",
     ),
     pytest.param(
         scenario({"vehicle.mass": '"10**10**8 kg"'}),
-        'vehicle.mass: must be a number or a quantity with a unit like "12 kg"; powers only '
-        "on unit names (m/s**2) (got '10**10**8 kg')",
+        'vehicle.mass: must be a number or a quantity with a unit like "12 kg" '
+        "(got '10**10**8 kg')",
         id="power-tower-rejected-before-pint-evaluates-it",
     ),
     pytest.param(
         scenario({"initial.altitude": '"m**100"'}),
-        'initial.altitude: must be a number or a quantity with a unit like "12 m"; powers '
-        "only on unit names (m/s**2) (got 'm**100')",
+        "initial.altitude: must be a number or a quantity with a unit like \"12 m\" (got 'm**100')",
         id="three-digit-power-on-a-unit",
     ),
     pytest.param(
         scenario({"initial.altitude": f'"{"1" * 101} m"'}),
-        'initial.altitude: must be a number or a quantity with a unit like "12 m"; powers '
-        f"only on unit names (m/s**2) (got '{'1' * 101} m')",
+        'initial.altitude: must be a number or a quantity with a unit like "12 m", at most '
+        f"100 characters (got '{'1' * 101} m')",
         id="unit-string-longer-than-100-characters",
     ),
     # -- TOML ------------------------------------------------------------------------------
@@ -404,12 +403,8 @@ def test_unit_string_converts_to_si_float(dotted, value, si):
     assert converted == pytest.approx(si, rel=1e-12)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="bug: pint reads these as other numbers (11*000 = 0; '1,5' = 15; '1 km; 2' = 2 km) "
-    "and the scenario loads with a silently wrong value",
-)
-@pytest.mark.parametrize("value", ["11 000 m", "1,5 km", "1 km; 2"])
+# pint alone reads these as other numbers (11*000 = 0; '1,5' = 15; '1 km; 2' = 2 km).
+@pytest.mark.parametrize("value", ["11 000 m", "1,5 km", "1 km; 2", "2 * 3 m", "3 m 2"])
 def test_ambiguous_number_in_unit_string_is_rejected(value):
     with pytest.raises(InvalidInputError, match=r"^initial\.altitude: "):
         loads(scenario({"initial.altitude": f'"{value}"'}))

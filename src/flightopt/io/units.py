@@ -12,8 +12,28 @@ from functools import cache
 from ..errors import InvalidInputError
 
 MAX_LENGTH = 100
-_SAFE_POWER = re.compile(r"[A-Za-z_]\s*(\*\*|\^)\s*[-+]?\d{1,2}(?![\d.*^])")
-_ANY_POWER = re.compile(r"\*\*|\^")
+_NUMBER = r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?"
+_NAME = r"[A-Za-zµ°Ω_]+(?:\s*(?:\*\*|\^)\s*[+-]?\d{1,2})?"
+_UNIT = rf"(?:1\s*/\s*)?{_NAME}(?:\s*[*/]\s*{_NAME}|\s+{_NAME})*"
+_QUANTITY = re.compile(rf"\s*(?P<number>{_NUMBER})?\s*(?P<unit>{_UNIT})?\s*")
+_RECIPROCAL = re.compile(r"\s*1\s*/\s*\((?P<inner>[^()]*)\)\s*")
+"""The accepted forms: a number and a unit ("11 km", "9.81 m/s**2", "0.1 1/km"), or the
+reciprocal of one ("1/(8.5 km)"). pint alone would accept far more, and wrongly:
+"11 000 m" is 11·000 = 0 m to it, "1,5 km" 15 km, and it evaluates "10**10**8"
+exactly, for minutes. Powers are small integers on unit names only."""
+
+
+def _parse(ureg, key: str, text: str, example: str):
+    reciprocal = _RECIPROCAL.fullmatch(text)
+    if reciprocal:
+        return 1 / _parse(ureg, key, reciprocal["inner"], example)
+    match = _QUANTITY.fullmatch(text)
+    if not match or not (match["number"] or match["unit"]):
+        raise InvalidInputError(key, example, text)
+    try:
+        return ureg.Quantity(float(match["number"] or 1.0), match["unit"] or "")
+    except Exception:  # pint raises many types for unknown or malformed units
+        raise InvalidInputError(key, example, text) from None
 
 
 @cache
@@ -31,29 +51,11 @@ def to_si(key: str, value: object, unit: str, what: str) -> object:
     """
     if not isinstance(value, str):
         return value
-    if len(value) > MAX_LENGTH or len(_ANY_POWER.findall(value)) != len(_SAFE_POWER.findall(value)):
-        # pint evaluates numbers exactly: "10**10**8" would run for minutes. Powers are
-        # allowed only on unit names, with small integer exponents ("m/s**2", "s^-1").
-        raise InvalidInputError(
-            key,
-            f'must be a number or a quantity with a unit like "12 {unit}"; powers '
-            "only on unit names (m/s**2)",
-            value,
-        )
-    ureg = _registry()
+    example = f'must be a number or a quantity with a unit like "12 {unit}"'
+    if len(value) > MAX_LENGTH:
+        raise InvalidInputError(key, f"{example}, at most {MAX_LENGTH} characters", value)
+    quantity = _parse(_registry(), key, value, example)
     try:
-        quantity = ureg.Quantity(value)
-    except Exception:  # pint's parser raises many types for malformed text
-        raise InvalidInputError(
-            key, f'must be a number or a quantity with a unit like "12 {unit}"', value
-        ) from None
-    try:
-        magnitude = quantity.to(unit).magnitude
+        return float(quantity.to(unit).magnitude)  # finiteness is the problem's rule
     except Exception:
         raise InvalidInputError(key, f"must be {what} (convertible to {unit})", value) from None
-    if isinstance(magnitude, bool) or not isinstance(magnitude, int | float):
-        raise InvalidInputError(key, f"must be {what} (a single real number)", value)
-    try:
-        return float(magnitude)
-    except OverflowError:
-        raise InvalidInputError(key, "must be a finite number", value) from None

@@ -145,6 +145,20 @@ class SoftLanding:
             return "constant-mass" if self.vehicle.constant_mass else "variable-mass"
         return "constant-mass-drag" if self.vehicle.constant_mass else None
 
+    @property
+    def drag_stiffness(self) -> float:
+        """2·c·h/m0 with h the energy height H + max(V, 0)²/(2g): how stiff the fall is.
+
+        Linearised about the terminal speed v_t = sqrt(g m/c), the drag relaxes the
+        velocity at the rate 2 sqrt(g c/m); the fall through h at v_t lasts
+        h sqrt(c/(g m)). Their product is this number: roughly the number of steps an
+        explicit integrator is held to by stability. Large values call for an implicit
+        one.
+        """
+        init, env = self.initial, self.environment
+        height = init.altitude + max(init.velocity, 0.0) ** 2 / (2 * env.gravity)
+        return 2 * env.drag_coefficient * height / self.vehicle.mass
+
     def inertial_mass(self, propellant_used):
         """The mass in the equations of motion after burning `propellant_used` kg."""
         if self.vehicle.constant_mass:

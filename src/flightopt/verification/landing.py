@@ -18,6 +18,16 @@ from ..result import Result, Trajectory, Verification
 RTOL = 1e-12
 ATOL = 1e-12
 INTEGRATOR = "DOP853"
+STIFF_INTEGRATOR = "Radau"
+STIFFNESS_LIMIT = 1e5
+"""Above this `SoftLanding.drag_stiffness` the fall is re-simulated with Radau (implicit):
+DOP853 would be held to tiny steps by stability, not accuracy."""
+
+
+def integrator(problem: SoftLanding) -> str:
+    return STIFF_INTEGRATOR if problem.drag_stiffness > STIFFNESS_LIMIT else INTEGRATOR
+
+
 RELATIVE_TOLERANCE = 1e-8
 """Touchdown misses are held to 1e-8 of the problem's scales (energy height and the
 free-fall speed from it): about 1e4 times what the integration itself can resolve
@@ -36,7 +46,7 @@ def _phase(problem, mass_flow, t0, t1, state0):
         lambda t, s: problem.rhs(t, s, mass_flow),
         (t0, t1),
         np.asarray(state0, float),
-        method=INTEGRATOR,
+        method=integrator(problem),
         rtol=RTOL,
         atol=ATOL,
         dense_output=True,
@@ -88,16 +98,34 @@ def scales(problem: SoftLanding) -> tuple[float, float]:
     return height, float(np.sqrt(2 * g * height))
 
 
+def tolerances(problem: SoftLanding, t_final: float, final_mass: float) -> dict[str, float]:
+    """What the touchdown misses are held to.
+
+    1e-8 of the problem's scales, plus what rounding the answer to doubles costs: t* and T
+    are known to about ε·T, and an error δt in them moves the touchdown velocity by up to
+    a_max·δt (a_max = αk/m(T), the largest thrust acceleration) and the altitude by
+    speed·δt. That term is negligible for the seeds' cases (3e-12 m/s for seed 001 Tab.
+    4.1) and matters only for extreme thrust: at αk/(m g) = 2e6 a touchdown velocity is
+    not defined better than 1e-6 m/s.
+    """
+    length, speed = scales(problem)
+    m_final = final_mass if final_mass > 0 else problem.vehicle.mass
+    a_max = problem.vehicle.max_thrust / problem.inertial_mass(problem.vehicle.mass - m_final)
+    dt = 4 * float(np.finfo(float).eps) * t_final
+    a_max = float(a_max)
+    return {
+        "altitude_error": RELATIVE_TOLERANCE * length + speed * dt,
+        "velocity_error": RELATIVE_TOLERANCE * speed + a_max * dt,
+        "ground_penetration": RELATIVE_TOLERANCE * length + speed * dt,
+        "propellant_excess": 1e-9 * problem.vehicle.mass,
+    }
+
+
 def verify(problem: SoftLanding, result: Result) -> Verification:
     t_switch = result.quantities["switch_time"]
     t_final = result.quantities["final_time"]
-    length, speed = scales(problem)
-    tol = {
-        "altitude_error": RELATIVE_TOLERANCE * length,
-        "velocity_error": RELATIVE_TOLERANCE * speed,
-        "ground_penetration": RELATIVE_TOLERANCE * length,
-        "propellant_excess": 1e-9 * problem.vehicle.mass,
-    }
+    final_mass = result.quantities.get("final_mass", problem.vehicle.mass)
+    tol = tolerances(problem, abs(t_final) if np.isfinite(t_final) else 0.0, final_mass)
     if not (0 <= t_switch <= t_final and np.isfinite(t_final)):
         errors = dict.fromkeys(tol, float("nan"))
         return Verification(
@@ -131,4 +159,6 @@ def verify(problem: SoftLanding, result: Result) -> Verification:
             f"re-simulated touchdown: |y(T)| = {errors['altitude_error']:.2g} m, "
             f"|v(T)| = {errors['velocity_error']:.2g} m/s"
         )
-    return Verification(not failed, errors, tol, message, f"solve_ivp {INTEGRATOR}", trajectory)
+    return Verification(
+        not failed, errors, tol, message, f"solve_ivp {integrator(problem)}", trajectory
+    )

@@ -13,9 +13,8 @@ r(0) ≥ 0 unless even an immediate burn cannot stop in time (then no switch tim
 infeasible), and r < 0 at the moment the free fall reaches the ground. Brent's method
 finds the unique root in between.
 
-The burn ends when the mass reaches the dry mass. When that is what makes the landing
-impossible, a second shooting without the limit measures the propellant it would need,
-so the message can say how much is missing.
+The dry mass does not cap the burns while shooting (that would make r jump wherever a
+burn runs dry); the propellant of the landing found is compared with it afterwards.
 """
 
 from __future__ import annotations
@@ -61,14 +60,14 @@ def _precheck(problem: SoftLanding) -> None:
 
 
 class _Shooting:
-    """The residual r(t*) for one problem and one lower mass limit, counting evaluations."""
+    """The residual r(t*) for one problem, counting the integrator's evaluations."""
 
-    def __init__(self, problem: SoftLanding, floor_mass: float | None) -> None:
-        self.problem, self.floor_mass, self.nfev = problem, floor_mass, 0
+    def __init__(self, problem: SoftLanding, fall: flight.FreeFall) -> None:
+        self.problem, self.fall, self.nfev = problem, fall, fall.nfev
 
     def flight(self, t_switch: float) -> flight.PhaseEnd:
-        fall = flight.free_fall(self.problem, t_switch)
-        end = flight.burn(self.problem, fall.t, fall.state, self.floor_mass)
+        fall = self.fall.at(t_switch)
+        end = flight.burn(self.problem, fall.t, fall.state)
         self.nfev += fall.nfev + end.nfev
         return end
 
@@ -77,8 +76,13 @@ class _Shooting:
         y, v = float(end.state[0]), float(end.state[1])
         if end.reason == "stop" or v > 0:
             return y
-        # Landed moving, or burnt out while falling: the switch came too late.
-        return -max(v * v / (2 * self.problem.environment.gravity), 1e-300)
+        # Landed moving, or burnt out while falling: the switch came too late. Return
+        # the altitude below ground where the burn would stop at the present
+        # deceleration, −v²/(2a): it matches the stopping altitude above ground to first
+        # order, so r has no kink at the root and Brent's method converges fast.
+        a = float(self.problem.rhs(end.t, end.state, self.problem.vehicle.max_mass_flow)[1])
+        a = a if a > 0 else self.problem.environment.gravity
+        return -max(v * v / (2 * a), 1e-300)
 
     def switch_time(self, t_ground: float) -> float:
         """The root of r on [0, t_ground]; `_NoSolution` if r(0) < 0 or no bracket."""
@@ -113,22 +117,7 @@ class _Shooting:
         return float(t_switch)
 
 
-def _propellant_shortage(problem: SoftLanding, t_ground: float) -> str:
-    """The message when the dry mass is what forbids the landing: shoot again without
-    the limit to measure the propellant a landing needs."""
-    unlimited = _Shooting(problem, None)
-    try:
-        needed = float(unlimited.flight(unlimited.switch_time(t_ground)).state[2])
-        need = f"needs {needed:.4g} kg of propellant"
-    except (_NoSolution, flight.IntegrationFailed):
-        need = "needs more propellant than it has"
-    return f"{need}, has {problem.vehicle.propellant:.4g} kg (vehicle.mass − vehicle.dry_mass)"
-
-
-def _why_no_switch(problem: SoftLanding, limited: _Shooting, t_ground: float) -> str:
-    """The reason an immediate burn fails: too little propellant, or too low and fast."""
-    if limited.flight(0.0).reason == "exhausted":
-        return _propellant_shortage(problem, t_ground)
+def _below_the_curve(problem: SoftLanding) -> str:
     speed = flight.immediate_burn_impact_speed(problem)
     return (
         "already below the stopping curve at t = 0: start the burn immediately and it "
@@ -138,31 +127,37 @@ def _why_no_switch(problem: SoftLanding, limited: _Shooting, t_ground: float) ->
 
 def _solve(problem: SoftLanding) -> tuple[dict[str, float], int]:
     _precheck(problem)
-    ground = flight.free_fall(problem)
+    fall = flight.FreeFall(problem)
+    ground = fall.end
     if ground.reason != "ground":
         raise _NoSolution(
             Status.INFEASIBLE,
             "never falls back to the ground (initial velocity above escape speed)",
         )
-    veh = problem.vehicle
-    shooting = _Shooting(problem, veh.dry_mass)
+    # The shooting ignores the dry mass: capped at it, r(t*) would jump wherever the
+    # burn runs dry and its root would not be a landing. The propellant is checked on
+    # the answer instead, which also tells the user how much is missing.
+    shooting = _Shooting(problem, fall)
     try:
         t_switch = shooting.switch_time(ground.t)
     except _NoSolution as exc:
         if exc.status is Status.INFEASIBLE:
-            raise _NoSolution(exc.status, _why_no_switch(problem, shooting, ground.t)) from None
+            raise _NoSolution(exc.status, _below_the_curve(problem)) from None
         raise
     end = shooting.flight(t_switch)
-    if end.reason == "exhausted":
-        # r jumps from > 0 (stops in the air) to < 0 (burns out): the root is that jump.
-        raise _NoSolution(Status.INFEASIBLE, _propellant_shortage(problem, ground.t))
     if end.reason not in ("stop", "ground"):
         raise _NoSolution(
             Status.SOLVER_FAILED,
-            f"the burn from t* = {t_switch:.6g} s ended by '{end.reason}', not "
-            "at touchdown; the shooting bracket was not valid",
+            f"the burn from t* = {t_switch:.6g} s ended by '{end.reason}', not at touchdown: "
+            "it would burn all but 1e-9 of the mass; set vehicle.dry_mass",
         )
-    used = float(end.state[2])
+    veh, used = problem.vehicle, float(end.state[2])
+    if used > veh.propellant:
+        raise _NoSolution(
+            Status.INFEASIBLE,
+            f"needs {used:.4g} kg of propellant, has {veh.propellant:.4g} kg "
+            "(vehicle.mass − vehicle.dry_mass)",
+        )
     values = {
         "switch_time": t_switch,
         "final_time": end.t,
@@ -187,7 +182,10 @@ def solve(problem: SoftLanding) -> Result:
         )
     else:
         stats = {"wall_time": time.perf_counter() - start, "nfev": nfev}
-        message = "shooting on the switch time (DOP853 with event detection, Brent)"
+        message = (
+            f"shooting on the switch time ({flight.integrator(problem)} with event "
+            "detection, Brent)"
+        )
         return Result(problem.kind, METHOD, Status.UNVERIFIED, message, values, stats=stats)
     stats["wall_time"] = time.perf_counter() - start
     return Result(problem.kind, METHOD, status, message, stats=stats)
