@@ -31,7 +31,7 @@ def test_drag_opposes_motion_vector_and_per_component():
     v = (3.0, -4.0)
     fx, fy = drag.force_vector(v, 0.0, 2.0)
     assert np.hypot(fx, fy) == pytest.approx(drag.magnitude(5.0, 0.0, 2.0))  # c v² = 50
-    assert np.cross([fx, fy], v) == pytest.approx(0.0)
+    assert fx * v[1] - fy * v[0] == pytest.approx(0.0)  # parallel to v
     assert fx * v[0] + fy * v[1] < 0
     assert drag.force_per_component(v, 0.0, 2.0) == pytest.approx((-18.0, 32.0))
     assert drag.force_1d(-10.0, 1000.0, 1e-4, 1e-3) == pytest.approx(1e-2 * np.exp(-1))
