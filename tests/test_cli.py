@@ -102,3 +102,22 @@ def test_installed_command_runs():
     )
     assert out.returncode == 0, out.stderr
     assert json.loads(out.stdout)["status"] == "success"
+
+
+def test_figure_plots_the_solution_arrays():
+    """The figure's lines are the result's trajectory (data tested, not pixels)."""
+    import flightopt
+    from flightopt.io.scenario import load
+    from flightopt.plotting import figure
+
+    result = flightopt.solve(load(EXAMPLE).problem)
+    fig = figure(result)
+    axes = fig.axes
+    assert len(axes) == 4
+    traj = result.trajectory
+    for ax, name in zip(axes, ("altitude", "velocity", "mass", "thrust"), strict=True):
+        line = ax.get_lines()[0]
+        assert (line.get_xdata() == traj.t).all()
+        assert (line.get_ydata() == traj[name]).all()
+        switch = ax.get_lines()[1]  # the dashed marker of t*
+        assert switch.get_xdata()[0] == result["switch_time"]

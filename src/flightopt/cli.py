@@ -66,9 +66,9 @@ def _solve(args) -> int:
         if result.trajectory is None:
             print(f"no figure written: {result.message}", file=sys.stderr)
         else:
-            from .plotting import landing_figure
+            from .plotting import figure
 
-            _write_figure(landing_figure(result, scenario.title), args.plot)
+            _write_figure(figure(result, scenario.title), args.plot)
             if not args.json:
                 print(f"figure written to {args.plot}")
     return result.status.exit_code
