@@ -2,7 +2,8 @@
 
 Exit codes: 0 solved and verified; 2 bad input (scenario, arguments, method); 3 no
 admissible solution (infeasible); 4 the solver or its verification failed; 1 `reproduce`
-found a value it cannot reproduce; 70 an internal error (a bug: please report it).
+found a value it cannot reproduce; 70 an internal error (a bug: please report it);
+130 interrupted (Ctrl-C).
 """
 
 from __future__ import annotations
@@ -93,6 +94,9 @@ def main(argv: list[str] | None = None) -> int:
     except FlightoptError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+        return 130
     except BrokenPipeError:  # output piped into `head` and the like: not an error
         import os
 
