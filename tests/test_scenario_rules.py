@@ -71,27 +71,28 @@ RULES = [
     ),
     pytest.param(
         scenario(top=""),
-        'problem: required; one of "soft-landing"',
+        'problem: required; one of "soft-landing", "zermelo"',
         id="missing-problem",
     ),
     pytest.param(
         scenario(top='problem = "hover"'),
-        "problem: unknown problem; one of \"soft-landing\" (got 'hover')",
+        'problem: unknown problem; one of "soft-landing", "zermelo" (got \'hover\')',
         id="unknown-problem-kind",
     ),
     pytest.param(
         scenario(top="problem = 3"),
-        'problem: unknown problem; one of "soft-landing" (got 3)',
+        'problem: unknown problem; one of "soft-landing", "zermelo" (got 3)',
         id="problem-not-a-string",
     ),
     pytest.param(
         scenario(top="problem = []"),
-        'problem: unknown problem; one of "soft-landing" (got [])',
+        'problem: unknown problem; one of "soft-landing", "zermelo" (got [])',
         id="problem-given-as-list",
     ),
     pytest.param(
         scenario(top="problem = {kind = 'soft-landing'}"),
-        "problem: unknown problem; one of \"soft-landing\" (got {'kind': 'soft-landing'})",
+        'problem: unknown problem; one of "soft-landing", "zermelo" '
+        "(got {'kind': 'soft-landing'})",
         id="problem-given-as-table",
     ),
     pytest.param(
@@ -418,5 +419,5 @@ def test_examples_folder_is_not_empty():
 def test_example_scenario_loads(path):
     loaded = load(path)
     assert isinstance(loaded, Scenario)
-    assert isinstance(loaded.problem, SoftLanding)
+    assert loaded.problem.kind == loaded.document["problem"]
     assert loaded.title

@@ -7,7 +7,7 @@ the problem's named quantities (SI units), the trajectory and the verification.
 from __future__ import annotations
 
 import enum
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -86,6 +86,9 @@ class Result:
     trajectory: Trajectory | None = None
     stats: Mapping[str, float] = field(default_factory=dict)
     """Solver statistics: iterations, function evaluations, wall time."""
+    control_laws: Mapping[str, Callable] = field(default_factory=dict)
+    """The solution's controls as functions of time (e.g. ``heading(t)`` in rad), which
+    the verification re-simulates."""
 
     def __post_init__(self) -> None:
         if self.status is Status.SUCCESS and not (self.verification and self.verification.passed):

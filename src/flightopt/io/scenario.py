@@ -16,6 +16,7 @@ from typing import Any
 
 from ..errors import FlightoptError, InvalidInputError
 from ..problems.landing import Environment, InitialState, SoftLanding, Vehicle
+from ..problems.zermelo import Point, Zermelo
 from .units import to_si
 
 REQUIRED = object()
@@ -33,6 +34,24 @@ class Key:
 
 def number(unit: str, what: str, default: Any = REQUIRED) -> Key:
     return Key(default, unit, what)
+
+
+@dataclass(frozen=True)
+class Variant:
+    """A section whose keys depend on one of them (``[wind] model = "..."``)."""
+
+    selector: str
+    options: dict[str, dict[str, Key]]
+
+    def keys_for(self, section: str, given: dict[str, Any]) -> dict[str, Key]:
+        choice = given.get(self.selector)
+        if not isinstance(choice, str) or choice not in self.options:
+            listed = ", ".join(f'"{o}"' for o in self.options)
+            rule = "required" if choice is None else "unknown"
+            raise InvalidInputError(
+                f"{section}.{self.selector}", f"{rule}; one of {listed}", choice
+            )
+        return {self.selector: Key(REQUIRED), **self.options[choice]}
 
 
 SOFT_LANDING_SCHEMA: dict[str, dict[str, Key]] = {
@@ -66,7 +85,77 @@ def _build_soft_landing(sections: dict[str, dict[str, Any]]) -> SoftLanding:
     )
 
 
-PROBLEMS = {"soft-landing": (SOFT_LANDING_SCHEMA, _build_soft_landing)}
+def _point() -> dict[str, Key]:
+    return {"x": number("m", "a length"), "y": number("m", "a length")}
+
+
+ZERMELO_SCHEMA: dict[str, Any] = {
+    "vehicle": {"airspeed": number("m/s", "a speed")},
+    "wind": Variant(
+        "model",
+        {
+            "uniform": {"u": number("m/s", "a speed", 0.0), "v": number("m/s", "a speed", 0.0)},
+            "linear-shear": {"rate": number("1/s", "a rate")},
+            "rankine-vortex": {
+                "x0": number("m", "a length", 0.0),
+                "y0": number("m", "a length", 0.0),
+                "circulation": number("m**2/s", "a circulation"),
+                "core_radius": number("m", "a length"),
+            },
+            "expression": {"u": Key("0"), "v": Key("0")},
+            "grid": {"file": Key(), "u": Key("u"), "v": Key("v")},
+        },
+    ),
+    "start": _point(),
+    "target": _point(),
+    "solver": {"method": Key("auto")},
+}
+
+
+def _wind(spec: dict[str, Any], base_dir: Path):
+    from ..models import wind
+
+    model = spec.pop("model")
+    if model == "uniform":
+        return wind.Uniform(spec["u"], spec["v"])
+    if model == "linear-shear":
+        from ..problems import _validate as check
+
+        return wind.LinearShear(check.number("wind.rate", spec["rate"]))
+    if model == "rankine-vortex":
+        from ..problems import _validate as check
+
+        for key in spec:
+            check.number(f"wind.{key}", spec[key])
+        check.positive("wind.core_radius", spec["core_radius"])
+        return wind.RankineVortex(**spec)
+    if model == "expression":
+        from ..models.wind_expression import Expression
+
+        for key in ("u", "v"):
+            if not isinstance(spec[key], str | int | float) or isinstance(spec[key], bool):
+                raise InvalidInputError(f"wind.{key}", "must be a formula (a string)", spec[key])
+        return Expression(str(spec["u"]), str(spec["v"]))
+    from ..models.wind_grid import Grid
+
+    if not isinstance(spec["file"], str):
+        raise InvalidInputError("wind.file", "must be a file name (a string)", spec["file"])
+    return Grid.from_netcdf(base_dir / spec["file"], u=spec["u"], v=spec["v"])
+
+
+def _build_zermelo(sections: dict[str, dict[str, Any]], base_dir: Path) -> Zermelo:
+    return Zermelo(
+        airspeed=sections["vehicle"]["airspeed"],
+        wind=_wind(dict(sections["wind"]), base_dir),
+        start=Point(**sections["start"]),
+        target=Point(**sections["target"]),
+    )
+
+
+PROBLEMS = {
+    "soft-landing": (SOFT_LANDING_SCHEMA, lambda sections, base_dir: _build_soft_landing(sections)),
+    "zermelo": (ZERMELO_SCHEMA, _build_zermelo),
+}
 TOP_LEVEL = ("problem", "title")
 
 
@@ -88,11 +177,13 @@ def _unknown(key: str, allowed: list[str]) -> InvalidInputError:
     return InvalidInputError(key, "unknown key" + hint)
 
 
-def _section(name: str, given: Any, keys: dict[str, Key]) -> dict[str, Any]:
+def _section(name: str, given: Any, keys: dict[str, Key] | Variant) -> dict[str, Any]:
     if given is None:
         given = {}
     if not isinstance(given, dict):
         raise InvalidInputError(name, f"must be a table ([{name}])", given)
+    if isinstance(keys, Variant):
+        keys = keys.keys_for(name, given)
     for key in given:
         if key not in keys:
             raise _unknown(f"{name}.{key}", list(keys))
@@ -117,8 +208,9 @@ def _section(name: str, given: Any, keys: dict[str, Key]) -> dict[str, Any]:
     return values
 
 
-def from_dict(document: dict[str, Any]) -> Scenario:
-    """Validate a parsed scenario document and build its problem."""
+def from_dict(document: dict[str, Any], base_dir: Path | None = None) -> Scenario:
+    """Validate a parsed scenario document and build its problem; files it names (a wind
+    grid) are looked up relative to `base_dir` (default: the working directory)."""
     if not isinstance(document, dict):
         raise InvalidInputError("scenario", "must be a TOML table", document)
     kind = document.get("problem")
@@ -137,16 +229,16 @@ def from_dict(document: dict[str, Any]) -> Scenario:
     method = sections.pop("solver")["method"]
     if not isinstance(method, str):
         raise InvalidInputError("solver.method", "must be a string", method)
-    return Scenario(build(sections), method, title, document)
+    return Scenario(build(sections, base_dir or Path()), method, title, document)
 
 
-def loads(text: str) -> Scenario:
+def loads(text: str, base_dir: Path | None = None) -> Scenario:
     """Parse and validate a scenario from TOML text."""
     try:
         document = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise InvalidInputError("scenario", f"is not valid TOML: {exc}") from None
-    return from_dict(document)
+    return from_dict(document, base_dir)
 
 
 def load(path: str | Path) -> Scenario:
@@ -158,4 +250,4 @@ def load(path: str | Path) -> Scenario:
         raise FlightoptError(f"scenario file not found: {path}") from None
     except (OSError, UnicodeDecodeError) as exc:
         raise FlightoptError(f"cannot read scenario file {path}: {exc}") from None
-    return loads(text)
+    return loads(text, path.parent)

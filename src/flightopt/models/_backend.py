@@ -46,3 +46,7 @@ def hypot(*xs):
     for x in xs:
         total = total + x * x
     return sqrt(total)
+
+
+def fmax(a, b):
+    return _casadi().fmax(a, b) if _is_casadi(a, b) else np.maximum(a, b)

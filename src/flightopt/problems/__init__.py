@@ -2,5 +2,15 @@
 
 from ._reference import PublishedCase, Reference
 from .landing import Environment, InitialState, SoftLanding, Vehicle
+from .zermelo import Point, Zermelo
 
-__all__ = ["Environment", "InitialState", "PublishedCase", "Reference", "SoftLanding", "Vehicle"]
+__all__ = [
+    "Environment",
+    "InitialState",
+    "Point",
+    "PublishedCase",
+    "Reference",
+    "SoftLanding",
+    "Vehicle",
+    "Zermelo",
+]

@@ -9,12 +9,20 @@ from ..reproduce import Row
 from ..result import Result
 
 LABELS = {
-    "switch_time": "switch time t*",
-    "final_time": "landing time T",
-    "burn_time": "burn time T − t*",
-    "final_mass": "final mass",
-    "propellant_used": "propellant used",
+    "soft-landing": {
+        "switch_time": "switch time t*",
+        "final_time": "landing time T",
+        "burn_time": "burn time T − t*",
+        "final_mass": "final mass",
+        "propellant_used": "propellant used",
+    },
+    "zermelo": {
+        "final_time": "minimum time T",
+        "initial_heading_deg": "initial heading",
+        "final_heading_deg": "final heading",
+    },
 }
+"""How each problem's quantities are named in text output."""
 
 
 def result_summary(result: Result, problem: Any = None, title: str = "") -> str:
@@ -24,7 +32,7 @@ def result_summary(result: Result, problem: Any = None, title: str = "") -> str:
     lines.append(f"  {result.message}")
     for name in units or result.quantities:
         if name in result.quantities:
-            label = LABELS.get(name, name.replace("_", " "))
+            label = LABELS.get(result.problem, {}).get(name, name.replace("_", " "))
             lines.append(f"  {label:<20} {result.quantities[name]:>14.6f} {units.get(name, '')}")
     v = result.verification
     if v is not None:

@@ -14,6 +14,7 @@ from ..errors import UnknownMethodError
 from ..result import Result
 from .closed_form import landing as landing_closed_form
 from .shooting import landing as landing_shooting
+from .shooting import zermelo as zermelo_shooting
 
 
 @dataclass(frozen=True)
@@ -28,6 +29,7 @@ METHODS: dict[str, tuple[Method, ...]] = {
         Method("closed-form", landing_closed_form.solve, landing_closed_form.applies),
         Method("shooting", landing_shooting.solve, landing_shooting.applies),
     ),
+    "zermelo": (Method("shooting", zermelo_shooting.solve, zermelo_shooting.applies),),
 }
 """Methods per problem kind, in the order `method="auto"` tries them."""
 

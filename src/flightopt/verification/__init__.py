@@ -3,9 +3,9 @@
 from __future__ import annotations
 
 from ..result import Result, Verification
-from . import landing
+from . import landing, zermelo
 
-VERIFIERS = {"soft-landing": landing.verify}
+VERIFIERS = {"soft-landing": landing.verify, "zermelo": zermelo.verify}
 
 
 def verify(problem, result: Result) -> Verification:

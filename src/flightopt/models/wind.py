@@ -1,0 +1,114 @@
+"""Steady or time-varying wind (current) fields in the plane (MODELS.md §4).
+
+A wind field gives the velocity (u, v) of the air at (x, y, t) and its spatial gradient
+(u_x, u_y, v_x, v_y), which the Zermelo steering equation needs:
+
+    β̇ = v_x sin²β + (u_x − v_y) sin β cos β − u_y cos²β      (seed 000 eq. 21)
+
+The analytic fields accept NumPy arrays (broadcast together) and CasADi symbols.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Protocol, runtime_checkable
+
+from . import _backend as B
+
+
+@runtime_checkable
+class WindField(Protocol):
+    """What every wind field offers. `time_dependent` tells solvers whether t matters."""
+
+    time_dependent: bool
+
+    def velocity(self, x, y, t=0.0):
+        """(u, v), m/s."""
+
+    def gradient(self, x, y, t=0.0):
+        """(∂u/∂x, ∂u/∂y, ∂v/∂x, ∂v/∂y), 1/s."""
+
+
+def _zero(x):
+    return 0 * x
+
+
+@dataclass(frozen=True)
+class Uniform:
+    """Constant wind (u, v)."""
+
+    u: float = 0.0
+    v: float = 0.0
+    time_dependent = False
+
+    def velocity(self, x, y, t=0.0):
+        return self.u + _zero(x + y), self.v + _zero(x + y)
+
+    def gradient(self, x, y, t=0.0):
+        z = _zero(x + y)
+        return z, z, z, z
+
+
+@dataclass(frozen=True)
+class LinearShear:
+    """The seed's field: u = −rate·y, v = 0 (rate = V/h in seed 000)."""
+
+    rate: float
+    time_dependent = False
+
+    def velocity(self, x, y, t=0.0):
+        return -self.rate * y + _zero(x), _zero(x + y)
+
+    def gradient(self, x, y, t=0.0):
+        z = _zero(x + y)
+        return z, -self.rate + z, z, z
+
+
+@dataclass(frozen=True)
+class RankineVortex:
+    """A Rankine vortex centred at (x0, y0): solid-body rotation inside the core radius a,
+    potential vortex outside; tangential speed Γ r/(2π a²) for r ≤ a, Γ/(2π r) beyond
+    (Γ = circulation, m²/s, positive counter-clockwise).
+
+    Its velocity is continuous, its gradient jumps at r = a (paths that cross the core
+    edge have a kink in their heading rate, which shooting tolerates).
+    """
+
+    x0: float
+    y0: float
+    circulation: float
+    core_radius: float
+    time_dependent = False
+
+    def _factor(self, dx, dy):
+        """ω(r) such that (u, v) = ω·(−dy, dx), and r² = dx² + dy²."""
+        r2 = dx * dx + dy * dy
+        a2 = self.core_radius**2
+        k = self.circulation / (2 * math.pi)
+        return _select(r2 <= a2, k / a2 + _zero(r2), k / B.fmax(r2, a2)), r2
+
+    def velocity(self, x, y, t=0.0):
+        dx, dy = x - self.x0, y - self.y0
+        w, _ = self._factor(dx, dy)
+        return -w * dy, w * dx
+
+    def gradient(self, x, y, t=0.0):
+        dx, dy = x - self.x0, y - self.y0
+        w, r2 = self._factor(dx, dy)
+        # Outside: ω = k/r², ∂ω/∂x = −2k dx/r⁴ = −2ω dx/r²; inside ω is constant.
+        a2 = self.core_radius**2
+        outside = _select(r2 <= a2, _zero(r2), 1 + _zero(r2))
+        wx = -2 * w * dx / B.fmax(r2, a2) * outside
+        wy = -2 * w * dy / B.fmax(r2, a2) * outside
+        return -wx * dy, -wy * dy - w, wx * dx + w, wy * dx
+
+
+def _select(condition, a, b):
+    if B._is_casadi(a, b):
+        import casadi
+
+        return casadi.if_else(condition, a, b)
+    import numpy as np
+
+    return np.where(condition, a, b)

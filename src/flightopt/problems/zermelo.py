@@ -1,0 +1,81 @@
+"""Zermelo navigation: minimum time from a start to a target point through a wind field
+(MODELS.md §4; seed 000, Púček, Košárková, Fuksa).
+
+A vehicle with constant airspeed V steers its heading β (from +x towards +y):
+
+    ẋ = V cos β + u(x, y, t),   ẏ = V sin β + v(x, y, t)
+
+and the time-optimal heading obeys the Zermelo steering equation (seed 000 eq. 21; its
+eqs. 19–20 are garbled, all reading ẋ):
+
+    β̇ = v_x sin²β + (u_x − v_y) sin β cos β − u_y cos²β.
+
+Field names mirror the scenario file (``vehicle.airspeed``, ``start.x``, …).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import ClassVar
+
+from ..errors import InvalidInputError
+from ..models import _backend as B
+from ..models.wind import WindField
+from . import _validate as check
+
+
+@dataclass(frozen=True)
+class Point:
+    """A point of the plane (m)."""
+
+    x: float
+    y: float
+
+    def validate(self, prefix: str) -> None:
+        check.number(f"{prefix}.x", self.x)
+        check.number(f"{prefix}.y", self.y)
+
+
+@dataclass(frozen=True)
+class Zermelo:
+    """Steer from `start` to `target` in the least time through `wind` at `airspeed`."""
+
+    airspeed: float
+    wind: WindField
+    start: Point
+    target: Point
+
+    kind: ClassVar[str] = "zermelo"
+    QUANTITIES: ClassVar[dict[str, str]] = {
+        "final_time": "s",
+        "initial_heading_deg": "deg",
+        "final_heading_deg": "deg",
+    }
+
+    def __post_init__(self) -> None:
+        check.positive("vehicle.airspeed", self.airspeed)
+        if not isinstance(self.wind, WindField):
+            raise InvalidInputError("wind", "must be a wind field", self.wind)
+        self.start.validate("start")
+        self.target.validate("target")
+
+    @property
+    def distance(self) -> float:
+        return float(B.hypot(self.target.x - self.start.x, self.target.y - self.start.y))
+
+    def rhs(self, t, x, y, heading):
+        """(ẋ, ẏ) for the heading β (rad)."""
+        u, v = self.wind.velocity(x, y, t)
+        return self.airspeed * B.cos(heading) + u, self.airspeed * B.sin(heading) + v
+
+    def heading_rate(self, t, x, y, heading):
+        """β̇ of the time-optimal heading (the Zermelo steering equation)."""
+        ux, uy, vx, vy = self.wind.gradient(x, y, t)
+        s, c = B.sin(heading), B.cos(heading)
+        return vx * s * s + (ux - vy) * s * c - uy * c * c
+
+    def extremal_rhs(self, t, state):
+        """(ẋ, ẏ, β̇) along an extremal; state = (x, y, β)."""
+        x, y, heading = state[0], state[1], state[2]
+        dx, dy = self.rhs(t, x, y, heading)
+        return dx, dy, self.heading_rate(t, x, y, heading)

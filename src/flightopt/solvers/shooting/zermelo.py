@@ -1,0 +1,172 @@
+"""Zermelo navigation by indirect shooting, for any smooth (possibly time-varying) wind.
+
+An extremal is fixed by its initial heading β0: integrate (x, y, β) with the steering
+equation (`Zermelo.extremal_rhs`). Rather than guessing (β0, T) and hoping Newton's
+method converges (the seed's FindRoot), sample a fan of initial headings around the
+circle and follow each extremal to its closest approaches to the target. The signed miss
+at the k-th closest approach, m_k(β0) = (ṙ × (r − r_T))/|ṙ|, is continuous in β0 and
+changes sign where an extremal passes through the target: every sign change between
+neighbouring fan headings brackets a hitting extremal, which Brent's method refines in
+β0 alone (T is the time of that closest approach). The fastest hit is the answer;
+none within the time horizon means the target is not reached (infeasible).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+from scipy.integrate import solve_ivp
+from scipy.optimize import brentq
+
+from ...errors import FlightoptError
+from ...problems.zermelo import Zermelo
+from ...result import Result, Status, Trajectory
+
+METHOD = "shooting"
+RTOL = 1e-12
+ATOL = 1e-12
+FAN = 48
+"""Initial headings sampled around the circle (7.5° apart)."""
+HORIZON = 10.0
+"""The extremals are followed for HORIZON × the still-air time distance/airspeed."""
+MAX_APPROACHES = 2
+"""Closest approaches followed per extremal: a path may pass the target once before it
+curls back to it (around a vortex), rarely more."""
+
+
+def applies(problem: Zermelo) -> str | None:
+    return None
+
+
+def _approach_event(problem: Zermelo):
+    xt, yt = problem.target.x, problem.target.y
+
+    def closest(t, s):
+        dx, dy = problem.rhs(t, s[0], s[1], s[2])
+        return (s[0] - xt) * dx + (s[1] - yt) * dy
+
+    closest.direction = 1  # distance stops decreasing: a local minimum
+    closest.terminal = MAX_APPROACHES
+    return closest
+
+
+class _Fan:
+    def __init__(self, problem: Zermelo, horizon: float) -> None:
+        self.problem, self.horizon, self.nfev = problem, horizon, 0
+        self.event = _approach_event(problem)
+
+    def extremal(self, heading0: float, t_end: float | None = None, dense: bool = False):
+        p = self.problem
+        sol = solve_ivp(
+            p.extremal_rhs,
+            (0.0, self.horizon if t_end is None else t_end),
+            [p.start.x, p.start.y, heading0],
+            method="DOP853",
+            rtol=RTOL,
+            atol=ATOL,
+            events=None if t_end is not None else self.event,
+            dense_output=dense,
+        )
+        self.nfev += sol.nfev
+        return sol
+
+    def misses(self, heading0: float) -> list[tuple[float, float]]:
+        """(signed miss, time) at each closest approach, in order."""
+        p = self.problem
+        try:
+            sol = self.extremal(heading0)
+        except FlightoptError:  # left the domain of the wind field
+            return []
+        out = []
+        for t, s in zip(
+            sol.t_events[0][:MAX_APPROACHES], sol.y_events[0][:MAX_APPROACHES], strict=False
+        ):
+            dx, dy = p.rhs(t, s[0], s[1], s[2])
+            ex, ey = s[0] - p.target.x, s[1] - p.target.y
+            speed = math.hypot(dx, dy)
+            out.append(((dx * ey - dy * ex) / speed if speed > 0 else 0.0, float(t)))
+        return out
+
+
+def _hits(fan: _Fan, tol: float) -> list[tuple[float, float]]:
+    """(T, β0) of every extremal through the target found from the fan."""
+    headings = np.linspace(0.0, 2 * math.pi, FAN, endpoint=False)
+    samples = [fan.misses(h) for h in headings]
+    hits = []
+    for i in range(FAN):
+        a, b = headings[i], headings[(i + 1) % FAN] + (2 * math.pi if i == FAN - 1 else 0)
+        ma, mb = samples[i], samples[(i + 1) % FAN]
+        for k in range(min(len(ma), len(mb))):
+            if ma[k][0] == 0:
+                hits.append((ma[k][1], a))
+                continue
+            if ma[k][0] * mb[k][0] > 0:
+                continue
+
+            def miss(h, k=k):
+                m = fan.misses(h)
+                return m[k][0] if len(m) > k else float("nan")
+
+            try:
+                h = brentq(miss, a, b, xtol=1e-15, rtol=8.9e-16, maxiter=100)
+            except ValueError:  # NaN: the k-th approach vanished inside the bracket
+                continue
+            m = fan.misses(h)
+            if len(m) > k and abs(m[k][0]) <= tol:
+                hits.append((m[k][1], h % (2 * math.pi)))
+    return hits
+
+
+def solve(problem: Zermelo) -> Result:
+    start = time.perf_counter()
+    d = problem.distance
+    if d == 0:
+        laws = {"heading": lambda t: 0.0 * np.asarray(t)}
+        values = {"final_time": 0.0, "initial_heading_deg": 0.0, "final_heading_deg": 0.0}
+        return Result(
+            problem.kind,
+            METHOD,
+            Status.UNVERIFIED,
+            "start is the target",
+            values,
+            control_laws=laws,
+        )
+    horizon = HORIZON * d / problem.airspeed
+    fan = _Fan(problem, horizon)
+    hits = _hits(fan, tol=1e-9 * max(d, 1.0))
+    stats = {"nfev": fan.nfev, "extremals": len(hits)}
+    if not hits:
+        stats["wall_time"] = time.perf_counter() - start
+        return Result(
+            problem.kind,
+            METHOD,
+            Status.INFEASIBLE,
+            f"no extremal from the start reaches the target within {horizon:.4g} s "
+            f"({HORIZON:g}× the still-air time): the wind forbids the crossing, or "
+            "the target is out of the wind field's domain",
+            stats=stats,
+        )
+    final_time, heading0 = min(hits)
+    sol = fan.extremal(heading0, t_end=final_time, dense=True)
+    t = np.linspace(0.0, final_time, 400)
+    x, y, heading = sol.sol(t)
+    values = {
+        "final_time": float(final_time),
+        "initial_heading_deg": math.degrees(heading0) % 360.0,
+        "final_heading_deg": math.degrees(float(heading[-1])) % 360.0,
+    }
+    stats["wall_time"] = time.perf_counter() - start
+    trajectory = Trajectory(t=t, states={"x": x, "y": y}, controls={"heading": heading})
+    return Result(
+        problem.kind,
+        METHOD,
+        Status.UNVERIFIED,
+        f"indirect shooting on the initial heading ({len(hits)} extremal(s) "
+        "through the target; the fastest)",
+        values,
+        trajectory=trajectory,
+        stats=stats,
+        control_laws={"heading": lambda s: sol.sol(s)[2]},
+    )

@@ -1,0 +1,65 @@
+"""Independent re-simulation of a Zermelo answer.
+
+The solution's heading law β(t) (`Result.control_laws["heading"]`) is flown through the
+wind with `solve_ivp` from the start for the claimed final time; the miss distance to
+the target must be within 1e-8 of the problem's length scale. Only position is
+integrated here: the steering equation the solvers used plays no part.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from ..errors import FlightoptError
+from ..problems.zermelo import Zermelo
+from ..result import Result, Trajectory, Verification
+
+RTOL = 1e-12
+ATOL = 1e-12
+RELATIVE_TOLERANCE = 1e-8
+
+
+def verify(problem: Zermelo, result: Result) -> Verification:
+    T = result.quantities["final_time"]
+    heading = result.control_laws["heading"]
+    tol = {"miss_distance": RELATIVE_TOLERANCE * max(problem.distance, 1.0)}
+    if not (T >= 0 and math.isfinite(T)):
+        return Verification(False, {"miss_distance": math.nan}, tol, f"inadmissible T = {T}")
+    p0 = [problem.start.x, problem.start.y]
+    if T == 0:
+        miss = problem.distance
+        return Verification(
+            miss <= tol["miss_distance"], {"miss_distance": miss}, tol, "start is the target"
+        )
+
+    def rhs(t, s):
+        return problem.rhs(t, s[0], s[1], float(heading(t)))
+
+    try:
+        sol = solve_ivp(rhs, (0.0, T), p0, method="DOP853", rtol=RTOL, atol=ATOL, dense_output=True)
+    except FlightoptError as exc:  # e.g. the path leaves a gridded wind field
+        return Verification(
+            False, {"miss_distance": math.nan}, tol, f"the re-simulated path cannot be flown: {exc}"
+        )
+    x, y = sol.y[:, -1]
+    miss = math.hypot(x - problem.target.x, y - problem.target.y)
+    t = np.linspace(0.0, T, 400)
+    xs, ys = sol.sol(t)
+    trajectory = Trajectory(
+        t=t,
+        states={"x": xs, "y": ys},
+        controls={"heading": np.array([float(heading(s)) for s in t])},
+    )
+    passed = miss <= tol["miss_distance"]
+    message = (
+        f"re-simulated path ends {miss:.2g} from the target"
+        if passed
+        else f"re-simulation of the heading misses the target by {miss:.3g} > "
+        f"{tol['miss_distance']:.3g}"
+    )
+    return Verification(
+        passed, {"miss_distance": miss}, tol, message, "solve_ivp DOP853", trajectory
+    )
