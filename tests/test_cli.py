@@ -111,7 +111,7 @@ def test_figure_plots_the_solution_arrays():
     from flightopt.plotting import figure
 
     result = flightopt.solve(load(EXAMPLE).problem)
-    fig = figure(result)
+    fig = figure(result, None)
     axes = fig.axes
     assert len(axes) == 4
     traj = result.trajectory

@@ -34,6 +34,7 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument("--method", help="override [solver] method (e.g. closed-form, shooting)")
     s.add_argument("--json", action="store_true", help="print one JSON object")
     s.add_argument("--plot", metavar="PNG", help="write a figure of the trajectory")
+    s.add_argument("--path", metavar="CSV", help="write the trajectory samples as CSV")
     r = sub.add_parser("reproduce", help="recompute every published value")
     r.add_argument("--json", action="store_true", help="print a JSON list of rows")
     return p
@@ -69,10 +70,27 @@ def _solve(args) -> int:
         else:
             from .plotting import figure
 
-            _write_figure(figure(result, scenario.title), args.plot)
+            _write_figure(figure(result, scenario.problem, scenario.title), args.plot)
             if not args.json:
                 print(f"figure written to {args.plot}")
+    if args.path:
+        if result.trajectory is None:
+            print(f"no path written: {result.message}", file=sys.stderr)
+        else:
+            from .io.output import trajectory_csv
+
+            _write_text(trajectory_csv(result.trajectory), args.path, "--path")
     return result.status.exit_code
+
+
+def _write_text(text: str, path: str, option: str) -> None:
+    target = Path(path)
+    if not target.parent.exists():
+        raise FlightoptError(f"{option}: folder does not exist: {target.parent}")
+    try:
+        target.write_text(text, encoding="utf-8")
+    except OSError as exc:
+        raise FlightoptError(f"{option}: cannot write {target}: {exc}") from None
 
 
 def _reproduce(args) -> int:

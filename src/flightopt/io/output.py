@@ -6,18 +6,25 @@ import dataclasses
 import math
 from typing import Any
 
-from ..result import Result
+import numpy as np
+
+from ..result import Result, Trajectory
 
 
 def _clean(x: Any) -> Any:
-    """JSON has no NaN or infinity: write them as null."""
+    """JSON-ready: NaN and infinity become null (JSON has neither), NumPy values plain
+    Python ones, anything else its repr."""
+    if isinstance(x, np.ndarray | np.generic):
+        return _clean(x.tolist())
     if isinstance(x, float) and not math.isfinite(x):
         return None
     if isinstance(x, dict):
-        return {k: _clean(v) for k, v in x.items()}
+        return {str(k): _clean(v) for k, v in x.items()}
     if isinstance(x, list | tuple):
         return [_clean(v) for v in x]
-    return x
+    if x is None or isinstance(x, bool | int | float | str):
+        return x
+    return repr(x)
 
 
 def result_to_dict(result: Result, problem: Any = None) -> dict[str, Any]:
@@ -49,5 +56,26 @@ def result_to_dict(result: Result, problem: Any = None) -> dict[str, Any]:
     )
     out["stats"] = dict(result.stats)
     if problem is not None and dataclasses.is_dataclass(problem):
-        out["parameters"] = dataclasses.asdict(problem)
+        out["parameters"] = {
+            f.name: _fields(getattr(problem, f.name)) for f in dataclasses.fields(problem)
+        }
     return _clean(out)
+
+
+def _fields(obj: Any) -> Any:
+    """A parameter as plain data: dataclasses as dicts that name their type (no deep
+    copies: a wind field may hold compiled functions that cannot be copied)."""
+    if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
+        fields = {f.name: _fields(getattr(obj, f.name)) for f in dataclasses.fields(obj)}
+        return {"type": type(obj).__name__, **fields}
+    return obj
+
+
+def trajectory_csv(trajectory: Trajectory) -> str:
+    """The samples as CSV: t, then the states, then the controls (SI units; angles in
+    rad)."""
+    columns = {"t": trajectory.t, **trajectory.states, **trajectory.controls}
+    lines = [",".join(columns)]
+    for row in zip(*columns.values(), strict=True):
+        lines.append(",".join(repr(float(v)) for v in row))
+    return "\n".join(lines) + "\n"

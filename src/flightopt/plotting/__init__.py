@@ -7,18 +7,16 @@ from matplotlib.figure import Figure
 
 from ..result import Result
 from .landing import landing_figure
-
-FIGURES = {"soft-landing": landing_figure}
-"""The figure of each problem kind's result."""
+from .zermelo import zermelo_figure
 
 
-def figure(result: Result, title: str = "") -> Figure:
-    """The standard figure for `result`, whatever its problem kind."""
-    try:
-        draw = FIGURES[result.problem]
-    except KeyError:
-        raise ValueError(f"no figure is defined for {result.problem} results") from None
-    return draw(result, title)
+def figure(result: Result, problem, title: str = "") -> Figure:
+    """The standard figure for `result` of `problem`, whatever its kind."""
+    if result.problem == "soft-landing":
+        return landing_figure(result, title)
+    if result.problem == "zermelo":
+        return zermelo_figure(result, problem, title)
+    raise ValueError(f"no figure is defined for {result.problem} results")
 
 
-__all__ = ["figure", "landing_figure"]
+__all__ = ["figure", "landing_figure", "zermelo_figure"]
