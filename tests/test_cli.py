@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -79,18 +80,20 @@ def test_missing_scenario_file(capsys):
 def test_reproduce_json_rows(capsys):
     assert main(["reproduce", "--json"]) == 0
     rows = json.loads(capsys.readouterr().out)
-    assert len(rows) == 12
+    assert len(rows) == 12 + 3  # soft landing (issue 2), Zermelo (issue 3)
     for row in rows:
         assert {"source", "quantity", "published", "computed", "verdict"} <= set(row)
     assert [r["verdict"] for r in rows].count("erratum") == 2
+    assert [r["verdict"] for r in rows].count("approximate") == 1
 
 
 def test_reproduce_text_table(capsys):
     assert main(["reproduce"]) == 0
     out = capsys.readouterr().out
-    assert "Moravec 2011 (seed 001), Tab. 4.2  switch_time  15.4758" in out
+    assert re.search(r"Moravec 2011 \(seed 001\), Tab\. 4\.2 +switch_time +15\.4758", out)
     assert "erratum (correct: 13.6395)" in out
-    assert "10 match, 2 erratum" in out
+    assert "12 match, 2 erratum, 1 approximate" in out
+    assert "agrees to 7 of its 8 printed decimals" in out
 
 
 def test_installed_command_runs():

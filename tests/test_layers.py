@@ -16,7 +16,8 @@ import pytest
 SRC = Path(__file__).resolve().parents[1] / "src" / "flightopt"
 
 LAYERS: tuple[tuple[str, ...], ...] = (
-    ("errors", "result", "_version", "models"),
+    ("errors", "_version"),
+    ("result", "models"),
     ("problems",),
     ("solvers",),
     ("verification",),

@@ -86,7 +86,7 @@ def test_printed_values_of_correct_cases_land_within_their_rounding():
 def test_reproduce_rows_cover_every_published_value():
     from flightopt.reproduce import rows
 
-    table = rows()
+    table = [r for r in rows() if r.case in BY_ID]
     assert len(table) == sum(len(c.references) for c in CASES) == 12
     verdicts = {(r.case, r.quantity): r.verdict for r in table}
     assert verdicts.pop(("moravec2011_tab4_2", "switch_time")) == "erratum"

@@ -2,8 +2,10 @@
 
 Verdicts: ``match`` — the computed value agrees with the printed one to the printed
 digits; ``erratum`` — the source is wrong, the computed value agrees with the corrected
-one, and `evidence` shows what re-simulating the printed value gives; ``mismatch`` — a
-flightopt bug (the computed value agrees with neither).
+one, and `evidence` shows what re-simulating the printed value gives; ``approximate`` —
+the printed value is itself a numerical approximation (a collocation), and `evidence`
+says to how many decimals it agrees with the verified answer; ``mismatch`` — a flightopt
+bug (the computed value agrees with none of these).
 """
 
 from __future__ import annotations
@@ -13,6 +15,7 @@ from dataclasses import dataclass
 from .api import solve
 from .problems._reference import PublishedCase
 from .problems.landing_cases import CASES as LANDING_CASES
+from .problems.zermelo_cases import CASES as ZERMELO_CASES
 from .verification.landing import simulate
 
 
@@ -69,6 +72,10 @@ def _case_rows(case: PublishedCase, evidence) -> list[Row]:
         elif ref.corrected is not None and ref.agrees(computed, with_corrected=True):
             verdict, corrected = "erratum", ref.corrected
             note = f"{ref.erratum}; {evidence(case)}"
+        elif ref.approximate:
+            verdict = "approximate"
+            note = (f"{ref.approximate}; agrees to {ref.digits_agreeing(computed)} of its "
+                    f"{ref.decimals} printed decimals")
         else:
             verdict = "mismatch"
         rows.append(
@@ -93,4 +100,6 @@ def rows() -> list[Row]:
     out: list[Row] = []
     for case in LANDING_CASES:
         out.extend(_case_rows(case, _landing_evidence))
+    for case in ZERMELO_CASES:
+        out.extend(_case_rows(case, lambda case: ""))
     return out

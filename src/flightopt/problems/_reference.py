@@ -20,6 +20,17 @@ class Reference:
     decimals: int
     corrected: float | None = None
     erratum: str = ""
+    approximate: str = ""
+    """Set (to the reason) when the printed value is itself a numerical approximation
+    (a collocation on a finite mesh): then agreement to fewer digits is expected, and
+    the reproduction reports how many agree."""
+
+    def digits_agreeing(self, value: float) -> int:
+        """How many printed decimals `value` reproduces (0 … `decimals`)."""
+        for d in range(self.decimals, -1, -1):
+            if abs(value - self.printed) <= 0.5 * 10.0 ** (-d) * (1 + 1e-9):
+                return d
+        return 0
 
     @property
     def half_unit(self) -> float:

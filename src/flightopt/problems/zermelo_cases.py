@@ -1,0 +1,24 @@
+"""Published Zermelo cases (MODELS.md §4) with their printed values."""
+
+from __future__ import annotations
+
+from ..models.wind import LinearShear
+from ._reference import PublishedCase, Reference
+from .zermelo import Point, Zermelo
+
+BETTS = "Betts 2010, Example 10.148"
+_MESH = "Betts' value comes from a direct collocation on a finite mesh"
+
+CASES: tuple[PublishedCase, ...] = (
+    PublishedCase(
+        "betts2010_ex10_148",
+        "linear shear u = −y (V = 1): from (3.5, −1.8) to the origin",
+        Zermelo(1.0, LinearShear(1.0), Point(3.5, -1.8), Point(0.0, 0.0)),
+        (
+            Reference(BETTS, "final_time", 5.26493205, 8, approximate=_MESH),
+            Reference(BETTS, "initial_heading_deg", 105.51, 2),
+            Reference(BETTS, "final_heading_deg", 238.96, 2),
+        ),
+        "zermelo_betts.toml",
+    ),
+)
