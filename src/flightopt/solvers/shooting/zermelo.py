@@ -27,8 +27,9 @@ from ...result import Result, Status, Trajectory
 METHOD = "shooting"
 RTOL = 1e-12
 ATOL = 1e-12
-FAN = 48
-"""Initial headings sampled around the circle (7.5° apart)."""
+FAN = 36
+"""Initial headings sampled around the circle (10° apart)."""
+COARSE_RTOL = 1e-8
 HORIZON = 10.0
 """The extremals are followed for HORIZON × the still-air time distance/airspeed."""
 MAX_APPROACHES = 2
@@ -53,8 +54,10 @@ def _approach_event(problem: Zermelo):
 
 
 class _Fan:
-    def __init__(self, problem: Zermelo, horizon: float) -> None:
-        self.problem, self.horizon, self.nfev = problem, horizon, 0
+    """Extremals from the start, integrated at a given tolerance, counting evaluations."""
+
+    def __init__(self, problem: Zermelo, horizon: float, rtol: float) -> None:
+        self.problem, self.horizon, self.rtol, self.nfev = problem, horizon, rtol, 0
         self.event = _approach_event(problem)
 
     def extremal(self, heading0: float, t_end: float | None = None, dense: bool = False):
@@ -64,8 +67,8 @@ class _Fan:
             (0.0, self.horizon if t_end is None else t_end),
             [p.start.x, p.start.y, heading0],
             method="DOP853",
-            rtol=RTOL,
-            atol=ATOL,
+            rtol=self.rtol,
+            atol=self.rtol,
             events=None if t_end is not None else self.event,
             dense_output=dense,
         )
@@ -89,34 +92,61 @@ class _Fan:
             out.append(((dx * ey - dy * ex) / speed if speed > 0 else 0.0, float(t)))
         return out
 
+    def root(self, a: float, b: float, k: int, xtol: float) -> float | None:
+        """The heading in [a, b] whose k-th closest approach hits the target."""
 
-def _hits(fan: _Fan, tol: float) -> list[tuple[float, float]]:
-    """(T, β0) of every extremal through the target found from the fan."""
+        def miss(h):
+            m = self.misses(h)
+            return m[k][0] if len(m) > k else float("nan")
+
+        try:
+            return brentq(miss, a, b, xtol=xtol, rtol=8.9e-16, maxiter=100)
+        except ValueError:  # no sign change, or the k-th approach vanished in between
+            return None
+
+
+def _brackets(fan: _Fan) -> list[tuple[float, float, int]]:
+    """(a, b, k): neighbouring fan headings whose k-th signed misses differ in sign."""
     headings = np.linspace(0.0, 2 * math.pi, FAN, endpoint=False)
     samples = [fan.misses(h) for h in headings]
-    hits = []
+    out = []
     for i in range(FAN):
         a, b = headings[i], headings[(i + 1) % FAN] + (2 * math.pi if i == FAN - 1 else 0)
         ma, mb = samples[i], samples[(i + 1) % FAN]
-        for k in range(min(len(ma), len(mb))):
-            if ma[k][0] == 0:
-                hits.append((ma[k][1], a))
-                continue
-            if ma[k][0] * mb[k][0] > 0:
-                continue
+        out += [(a, b, k) for k in range(min(len(ma), len(mb))) if ma[k][0] * mb[k][0] <= 0]
+    return out
 
-            def miss(h, k=k):
-                m = fan.misses(h)
-                return m[k][0] if len(m) > k else float("nan")
 
-            try:
-                h = brentq(miss, a, b, xtol=1e-15, rtol=8.9e-16, maxiter=100)
-            except ValueError:  # NaN: the k-th approach vanished inside the bracket
-                continue
-            m = fan.misses(h)
-            if len(m) > k and abs(m[k][0]) <= tol:
-                hits.append((m[k][1], h % (2 * math.pi)))
-    return hits
+def _hits(problem: Zermelo, horizon: float, tol: float):
+    """(T, β0) of the extremals through the target, the fastest ones refined to full
+    precision; and the number of function evaluations.
+
+    The fan and a first root per bracket use a loose tolerance (rtol 1e-8: enough to tell
+    the extremals apart); only candidates within 1e-5 of the fastest time are solved
+    again at rtol 1e-12, from a narrow bracket around the coarse root.
+    """
+    coarse = _Fan(problem, horizon, COARSE_RTOL)
+    candidates = []
+    for a, b, k in _brackets(coarse):
+        h = coarse.root(a, b, k, xtol=1e-10)
+        m = coarse.misses(h) if h is not None else []
+        if len(m) > k and abs(m[k][0]) <= 1e-5 * max(problem.distance, 1.0):
+            candidates.append((m[k][1], h, k))
+    fine = _Fan(problem, horizon, RTOL)
+    hits = []
+    best = min((c[0] for c in candidates), default=math.inf)
+    for T, h, k in sorted(candidates):
+        if T > best * (1 + 1e-5):
+            hits.append((T, h % (2 * math.pi), False))
+            continue
+        for width in (1e-7, 1e-5, 1e-3):
+            root = fine.root(h - width, h + width, k, xtol=1e-15)
+            if root is not None:
+                m = fine.misses(root)
+                if len(m) > k and abs(m[k][0]) <= tol:
+                    hits.append((m[k][1], root % (2 * math.pi), True))
+                break
+    return hits, coarse.nfev + fine.nfev
 
 
 def solve(problem: Zermelo) -> Result:
@@ -134,9 +164,9 @@ def solve(problem: Zermelo) -> Result:
             control_laws=laws,
         )
     horizon = HORIZON * d / problem.airspeed
-    fan = _Fan(problem, horizon)
-    hits = _hits(fan, tol=1e-9 * max(d, 1.0))
-    stats = {"nfev": fan.nfev, "extremals": len(hits)}
+    found, nfev = _hits(problem, horizon, tol=1e-9 * max(d, 1.0))
+    hits = [(T, h) for T, h, refined in found if refined]
+    stats = {"nfev": nfev, "extremals": len(found)}
     if not hits:
         stats["wall_time"] = time.perf_counter() - start
         return Result(
@@ -149,7 +179,7 @@ def solve(problem: Zermelo) -> Result:
             stats=stats,
         )
     final_time, heading0 = min(hits)
-    sol = fan.extremal(heading0, t_end=final_time, dense=True)
+    sol = _Fan(problem, horizon, RTOL).extremal(heading0, t_end=final_time, dense=True)
     t = np.linspace(0.0, final_time, 400)
     x, y, heading = sol.sol(t)
     values = {
@@ -163,7 +193,7 @@ def solve(problem: Zermelo) -> Result:
         problem.kind,
         METHOD,
         Status.UNVERIFIED,
-        f"indirect shooting on the initial heading ({len(hits)} extremal(s) "
+        f"indirect shooting on the initial heading ({len(found)} extremal(s) "
         "through the target; the fastest)",
         values,
         trajectory=trajectory,
