@@ -136,11 +136,11 @@ def _wind(spec: dict[str, Any], base_dir: Path):
             if not isinstance(spec[key], str | int | float) or isinstance(spec[key], bool):
                 raise InvalidInputError(f"wind.{key}", "must be a formula (a string)", spec[key])
         return Expression(str(spec["u"]), str(spec["v"]))
-    from ..models.wind_grid import Grid
+    from .wind_netcdf import read_grid
 
     if not isinstance(spec["file"], str):
         raise InvalidInputError("wind.file", "must be a file name (a string)", spec["file"])
-    return Grid.from_netcdf(base_dir / spec["file"], u=spec["u"], v=spec["v"])
+    return read_grid(base_dir / spec["file"], u=spec["u"], v=spec["v"])
 
 
 def _build_zermelo(sections: dict[str, dict[str, Any]], base_dir: Path) -> Zermelo:

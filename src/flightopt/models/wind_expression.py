@@ -124,18 +124,19 @@ class _Translator:
     def fail(self, rule: str):
         raise InvalidInputError(self.key, rule, self.text)
 
-    def __call__(self, node: ast.AST) -> casadi.SX:
+    def translate(self, node: ast.AST) -> casadi.SX:
         if isinstance(node, ast.Constant):
             return self.constant(node)
         if isinstance(node, ast.Name):
             return self.name(node.id)
         if isinstance(node, ast.UnaryOp):
             if isinstance(node.op, ast.USub):
-                return -self(node.operand)
+                return -self.translate(node.operand)
             if isinstance(node.op, ast.UAdd):
-                return self(node.operand)
-            self.fail(f"operator {_OTHER_OPERATORS[type(node.op)]!r} is not allowed; "
-                      f"{_ALLOWED_OPERATORS}")
+                return self.translate(node.operand)
+            self.fail(
+                f"operator {_OTHER_OPERATORS[type(node.op)]!r} is not allowed; {_ALLOWED_OPERATORS}"
+            )
         if isinstance(node, ast.BinOp):
             return self.binary(node)
         if isinstance(node, ast.Call):
@@ -148,9 +149,14 @@ class _Translator:
             self.fail("strings are not allowed")
         if isinstance(value, bool) or not isinstance(value, int | float):
             self.fail(f"the constant {value!r} is not allowed; only real numbers are")
-        number = float(value) if isinstance(value, float) or abs(value) < 2**1023 else math.inf
+        try:
+            number = float(value)
+        except OverflowError:  # an integer literal with hundreds of digits
+            number = math.inf
         if not math.isfinite(number):
-            self.fail(f"the number {ast.get_source_segment(self.text, node)} is too large")
+            digits = ast.get_source_segment(self.text, node) or ""
+            shown = digits if len(digits) <= 20 else digits[:12] + "…"
+            self.fail(f"the number {shown} is too large")
         return casadi.SX(number)
 
     def name(self, name: str) -> casadi.SX:
@@ -166,19 +172,26 @@ class _Translator:
         op = type(node.op)
         if op not in _BINARY:
             hint = " (write powers as **)" if op is ast.BitXor else ""
-            self.fail(f"operator {_OTHER_OPERATORS[op]!r} is not allowed; "
-                      f"{_ALLOWED_OPERATORS}{hint}")
-        left, right = self(node.left), self(node.right)
+            self.fail(
+                f"operator {_OTHER_OPERATORS[op]!r} is not allowed; {_ALLOWED_OPERATORS}{hint}"
+            )
+        left, right = self.translate(node.left), self.translate(node.right)
         if op is ast.Pow:
             # CasADi folds constant subexpressions, so this catches 10*100 and 2**2**2**2**2
             # as well as a literal 1000.
             if right.is_constant() and not abs(float(right)) <= MAX_EXPONENT:
-                self.fail(f"the exponent {float(right):g} is too large: a constant exponent "
-                          f"must lie within ±{MAX_EXPONENT:g}")
+                self.fail(
+                    f"the exponent {float(right):g} is too large: a constant exponent "
+                    f"must lie within ±{MAX_EXPONENT:g}"
+                )
             return left**right
-        return {ast.Add: left + right, ast.Sub: left - right, ast.Mult: left * right}.get(
-            op, left / right if op is ast.Div else None
-        )
+        if op is ast.Add:
+            return left + right
+        if op is ast.Sub:
+            return left - right
+        if op is ast.Mult:
+            return left * right
+        return left / right
 
     def call(self, node: ast.Call) -> casadi.SX:
         if isinstance(node.func, ast.Attribute):
@@ -200,7 +213,7 @@ class _Translator:
         if arity is not None and n != arity:
             plural = "" if arity == 1 else "s"
             self.fail(f"{name}() takes {arity} argument{plural}, got {n}")
-        return build(*[self(arg) for arg in node.args])
+        return build(*[self.translate(arg) for arg in node.args])
 
 
 def parse(text: object, key: str, symbols: dict[str, casadi.SX]) -> tuple[casadi.SX, bool]:
@@ -224,9 +237,8 @@ def parse(text: object, key: str, symbols: dict[str, casadi.SX]) -> tuple[casadi
         raise InvalidInputError(key, _syntax_rule(text.strip(), exc), text) from None
     except (ValueError, RecursionError, MemoryError):  # NUL bytes; nesting the parser refuses
         raise InvalidInputError(key, "is not a valid formula", text) from None
-    translate = _Translator(key, text.strip(), symbols)
     try:
-        expression = translate(tree.body)
+        expression = _Translator(key, text.strip(), symbols).translate(tree.body)
     except RecursionError:
         raise InvalidInputError(key, "is nested too deeply", text) from None
     uses_t = any(isinstance(n, ast.Name) and n.id == "t" for n in ast.walk(tree))
