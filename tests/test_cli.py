@@ -80,10 +80,10 @@ def test_missing_scenario_file(capsys):
 def test_reproduce_json_rows(capsys):
     assert main(["reproduce", "--json"]) == 0
     rows = json.loads(capsys.readouterr().out)
-    assert len(rows) == 12 + 3  # soft landing (issue 2), Zermelo (issue 3)
+    assert len(rows) == 12 + 4  # soft landing (issue 2), Zermelo (issue 3)
     for row in rows:
         assert {"source", "quantity", "published", "computed", "verdict"} <= set(row)
-    assert [r["verdict"] for r in rows].count("erratum") == 2
+    assert [r["verdict"] for r in rows].count("erratum") == 3
     assert [r["verdict"] for r in rows].count("approximate") == 1
 
 
@@ -92,7 +92,7 @@ def test_reproduce_text_table(capsys):
     out = capsys.readouterr().out
     assert re.search(r"Moravec 2011 \(seed 001\), Tab\. 4\.2 +switch_time +15\.4758", out)
     assert "erratum (correct: 13.6395)" in out
-    assert "12 match, 2 erratum, 1 approximate" in out
+    assert "12 match, 3 erratum, 1 approximate" in out
     assert "agrees to 7 of its 8 printed decimals" in out
 
 

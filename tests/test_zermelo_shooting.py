@@ -67,3 +67,85 @@ def test_rankine_vortex_path_is_verified():
     assert result.success, result.message
     assert result.verification.errors["miss_distance"] < 1e-6
     assert result.stats["extremals"] >= 1
+
+
+def test_propt_zermelo_one_printed_time_is_a_local_extremum():
+    """TOMLAB/PROPT zermeloOne (Bryson & Ho's current w = exp(−x² − y² + 0.25)) prints
+    t_f = 3.682008 from a 40-point collocation. The extremal through that time exists
+    (agrees to all 6 printed decimals), but a path setting out at 7.17° instead of
+    294.70° arrives in 3.5197397 s; both are flown by the re-simulation."""
+    from flightopt.problems.zermelo_cases import CASES
+    from flightopt.solvers.shooting.zermelo import extremals
+
+    case = next(c for c in CASES if c.id == "propt_zermelo_one")
+    times = [T for T, _ in extremals(case.problem)]
+    assert any(abs(T - 3.682008) <= 0.5e-6 for T in times)
+    result = flightopt.solve(case.problem)
+    assert result.success
+    assert result["final_time"] == pytest.approx(3.5197397, abs=1e-7)
+    assert result["final_time"] == min(times)
+    assert round(result["initial_heading_deg"], 2) == 7.17
+
+
+def test_gridded_field_gives_the_answer_of_the_field_it_samples():
+    """examples/wind_grid_vortex.nc samples u = −y/(1 + r²), v = x/(1 + r²) at 0.2 m
+    spacing (velocity interpolation error ≤ 1.3e-4 m/s); the minimum times differ by
+    2e-6 s (measured), held here to 1e-5 s."""
+    import dataclasses
+    from pathlib import Path
+
+    from flightopt.io.scenario import load
+    from flightopt.models.wind_expression import Expression
+
+    path = Path(__file__).resolve().parents[1] / "examples" / "zermelo_vortex_grid.toml"
+    gridded = load(path).problem
+    analytic = dataclasses.replace(
+        gridded, wind=Expression("-y / (1 + x**2 + y**2)", "x / (1 + x**2 + y**2)")
+    )
+    a, b = flightopt.solve(gridded), flightopt.solve(analytic)
+    assert a.success and b.success
+    assert abs(a["final_time"] - b["final_time"]) < 1e-5
+
+
+def test_target_outside_the_grid_is_infeasible():
+    import dataclasses
+    from pathlib import Path
+
+    from flightopt.io.scenario import load
+
+    path = Path(__file__).resolve().parents[1] / "examples" / "zermelo_vortex_grid.toml"
+    problem = dataclasses.replace(load(path).problem, target=Point(9.0, 0.0))
+    result = flightopt.solve(problem)
+    assert result.status is flightopt.Status.INFEASIBLE
+    assert "outside the wind grid" in result.message
+
+
+@pytest.mark.parametrize(
+    "wind, message",
+    [
+        (
+            'model = "tornado"',
+            'wind.model: unknown; one of "uniform", "linear-shear", '
+            '"rankine-vortex", "expression", "grid" (got \'tornado\')',
+        ),
+        ('model = "expression"\nu = "z * x"', "wind.u: unknown name 'z'"),
+        ('model = "expression"\nu = "x +"', "wind.u: "),
+        ('model = "grid"\nfile = "nowhere.nc"', "wind.file: no such file"),
+        ('model = "linear-shear"', "wind.rate: required (1/s)"),
+        (
+            'model = "rankine-vortex"\ncirculation = 1.0\ncore_radius = -1.0',
+            "wind.core_radius: must be > 0 (got -1.0)",
+        ),
+    ],
+)
+def test_bad_wind_definitions_are_clear_errors(wind, message):
+    from flightopt.errors import InvalidInputError
+    from flightopt.io.scenario import loads
+
+    text = (
+        f'problem = "zermelo"\n[vehicle]\nairspeed = 1.0\n[wind]\n{wind}\n'
+        "[start]\nx = 1.0\ny = 0.0\n[target]\nx = 0.0\ny = 0.0\n"
+    )
+    with pytest.raises(InvalidInputError) as info:
+        loads(text)
+    assert str(info.value).startswith(message)

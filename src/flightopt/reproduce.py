@@ -57,6 +57,33 @@ def _landing_evidence(case: PublishedCase) -> str:
     )
 
 
+def _zermelo_evidence(case: PublishedCase) -> str:
+    """List the extremals through the target, each flown by the re-simulation."""
+    import math
+
+    from .result import Result, Status
+    from .solvers.shooting.zermelo import extremals, heading_law
+    from .verification import verify
+
+    parts = []
+    found = extremals(case.problem)
+    for T, h in found:
+        claim = Result(
+            "zermelo",
+            "shooting",
+            Status.UNVERIFIED,
+            "",
+            {"final_time": T},
+            control_laws={"heading": heading_law(case.problem, h, T)},
+        )
+        miss = verify(case.problem, claim).errors["miss_distance"]
+        parts.append(
+            f"T = {T:.7f} s setting out at {math.degrees(h) % 360:.2f}° "
+            f"(re-simulated miss {miss:.1g})"
+        )
+    return f"flightopt finds {len(found)} extremals through the target: " + "; ".join(parts)
+
+
 def _case_rows(case: PublishedCase, evidence) -> list[Row]:
     result = solve(case.problem)
     units = getattr(case.problem, "QUANTITIES", {})
@@ -74,8 +101,10 @@ def _case_rows(case: PublishedCase, evidence) -> list[Row]:
             note = f"{ref.erratum}; {evidence(case)}"
         elif ref.approximate:
             verdict = "approximate"
-            note = (f"{ref.approximate}; agrees to {ref.digits_agreeing(computed)} of its "
-                    f"{ref.decimals} printed decimals")
+            note = (
+                f"{ref.approximate}; agrees to {ref.digits_agreeing(computed)} of its "
+                f"{ref.decimals} printed decimals"
+            )
         else:
             verdict = "mismatch"
         rows.append(
@@ -101,5 +130,5 @@ def rows() -> list[Row]:
     for case in LANDING_CASES:
         out.extend(_case_rows(case, _landing_evidence))
     for case in ZERMELO_CASES:
-        out.extend(_case_rows(case, lambda case: ""))
+        out.extend(_case_rows(case, _zermelo_evidence))
     return out

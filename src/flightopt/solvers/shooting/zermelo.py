@@ -13,6 +13,7 @@ none within the time horizon means the target is not reached (infeasible).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 
@@ -53,12 +54,54 @@ def _approach_event(problem: Zermelo):
     return closest
 
 
+def _domain_event(problem: Zermelo):
+    """For a wind known only on a box (a grid): stop where the extremal leaves it, so
+    that the approaches before that still count."""
+    if not isinstance(problem.wind, _ClampedWind):
+        return None
+    w = problem.wind
+    x0, x1, y0, y1 = w.x0, w.x1, w.y0, w.y1
+
+    def inside(t, s):
+        return min(s[0] - x0, x1 - s[0], s[1] - y0, y1 - s[1])
+
+    inside.terminal = True
+    inside.direction = -1
+    return inside
+
+
+class _ClampedWind:
+    """A wind known on a box, held constant beyond its edges.
+
+    Integrators evaluate the right-hand side a little past the point where an event will
+    stop them; for a gridded wind that would raise. The extremals are stopped at the
+    edge by `_domain_event`, so the held values never shape an answer: a path through
+    the target lies inside the box, and the verification flies it in the real field.
+    """
+
+    def __init__(self, wind) -> None:
+        self.wind, self.time_dependent = wind, wind.time_dependent
+        (self.x0, self.x1), (self.y0, self.y1) = wind.bounds[:2]
+
+    def _clamp(self, x, y):
+        return np.clip(x, self.x0, self.x1), np.clip(y, self.y0, self.y1)
+
+    def velocity(self, x, y, t=0.0):
+        return self.wind.velocity(*self._clamp(x, y), t)
+
+    def gradient(self, x, y, t=0.0):
+        return self.wind.gradient(*self._clamp(x, y), t)
+
+
 class _Fan:
     """Extremals from the start, integrated at a given tolerance, counting evaluations."""
 
     def __init__(self, problem: Zermelo, horizon: float, rtol: float) -> None:
+        if getattr(problem.wind, "bounds", None) is not None:
+            problem = dataclasses.replace(problem, wind=_ClampedWind(problem.wind))
         self.problem, self.horizon, self.rtol, self.nfev = problem, horizon, rtol, 0
-        self.event = _approach_event(problem)
+        domain = _domain_event(problem)
+        self.events = [_approach_event(problem)] + ([domain] if domain else [])
 
     def extremal(self, heading0: float, t_end: float | None = None, dense: bool = False):
         p = self.problem
@@ -69,7 +112,7 @@ class _Fan:
             method="DOP853",
             rtol=self.rtol,
             atol=self.rtol,
-            events=None if t_end is not None else self.event,
+            events=None if t_end is not None else self.events,
             dense_output=dense,
         )
         self.nfev += sol.nfev
@@ -117,7 +160,7 @@ def _brackets(fan: _Fan) -> list[tuple[float, float, int]]:
     return out
 
 
-def _hits(problem: Zermelo, horizon: float, tol: float):
+def _hits(problem: Zermelo, horizon: float, tol: float, refine_all: bool = False):
     """(T, β0) of the extremals through the target, the fastest ones refined to full
     precision; and the number of function evaluations.
 
@@ -136,7 +179,7 @@ def _hits(problem: Zermelo, horizon: float, tol: float):
     hits = []
     best = min((c[0] for c in candidates), default=math.inf)
     for T, h, k in sorted(candidates):
-        if T > best * (1 + 1e-5):
+        if T > best * (1 + 1e-5) and not refine_all:
             hits.append((T, h % (2 * math.pi), False))
             continue
         for width in (1e-7, 1e-5, 1e-3):
@@ -147,6 +190,21 @@ def _hits(problem: Zermelo, horizon: float, tol: float):
                     hits.append((m[k][1], root % (2 * math.pi), True))
                 break
     return hits, coarse.nfev + fine.nfev
+
+
+def extremals(problem: Zermelo) -> list[tuple[float, float]]:
+    """Every extremal through the target the fan finds, as (T, initial heading in rad),
+    fastest first, each refined to full precision (for reports on local optima)."""
+    horizon = HORIZON * problem.distance / problem.airspeed
+    found, _ = _hits(problem, horizon, 1e-9 * max(problem.distance, 1.0), refine_all=True)
+    return sorted((T, h) for T, h, refined in found if refined)
+
+
+def heading_law(problem: Zermelo, heading0: float, final_time: float):
+    """β(t) along the extremal that sets out at `heading0`, for 0 ≤ t ≤ `final_time`."""
+    horizon = HORIZON * problem.distance / problem.airspeed
+    sol = _Fan(problem, horizon, RTOL).extremal(heading0, t_end=final_time, dense=True)
+    return lambda t: sol.sol(t)[2]
 
 
 def solve(problem: Zermelo) -> Result:
@@ -162,6 +220,18 @@ def solve(problem: Zermelo) -> Result:
             "start is the target",
             values,
             control_laws=laws,
+        )
+    contains = getattr(problem.wind, "contains", None)
+    if contains is not None and not (
+        contains(problem.start.x, problem.start.y) and contains(problem.target.x, problem.target.y)
+    ):
+        return Result(
+            problem.kind,
+            METHOD,
+            Status.INFEASIBLE,
+            "the start or the target lies outside the wind grid "
+            f"{problem.wind.bounds[:2]}: extend the grid",
+            stats={},
         )
     horizon = HORIZON * d / problem.airspeed
     found, nfev = _hits(problem, horizon, tol=1e-9 * max(d, 1.0))
