@@ -1,0 +1,10 @@
+"""Test-suite settings: under CI, hypothesis draws the same examples every run, so a
+red CI is reproducible locally with CI=true."""
+
+import os
+
+from hypothesis import settings
+
+settings.register_profile("ci", derandomize=True, print_blob=True)
+if os.environ.get("CI"):
+    settings.load_profile("ci")
