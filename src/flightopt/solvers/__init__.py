@@ -13,6 +13,7 @@ from dataclasses import dataclass
 from ..errors import UnknownMethodError
 from ..result import Result
 from .closed_form import landing as landing_closed_form
+from .closed_form import zermelo as zermelo_closed_form
 from .shooting import landing as landing_shooting
 from .shooting import zermelo as zermelo_shooting
 
@@ -29,7 +30,10 @@ METHODS: dict[str, tuple[Method, ...]] = {
         Method("closed-form", landing_closed_form.solve, landing_closed_form.applies),
         Method("shooting", landing_shooting.solve, landing_shooting.applies),
     ),
-    "zermelo": (Method("shooting", zermelo_shooting.solve, zermelo_shooting.applies),),
+    "zermelo": (
+        Method("closed-form", zermelo_closed_form.solve, zermelo_closed_form.applies),
+        Method("shooting", zermelo_shooting.solve, zermelo_shooting.applies),
+    ),
 }
 """Methods per problem kind, in the order `method="auto"` tries them."""
 

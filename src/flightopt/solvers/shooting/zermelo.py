@@ -118,8 +118,8 @@ class _Fan:
         self.nfev += sol.nfev
         return sol
 
-    def misses(self, heading0: float) -> list[tuple[float, float]]:
-        """(signed miss, time) at each closest approach, in order."""
+    def misses(self, heading0: float) -> list[tuple[float, float, float]]:
+        """(signed miss, time, distance) at each closest approach, in order."""
         p = self.problem
         try:
             sol = self.extremal(heading0)
@@ -132,7 +132,9 @@ class _Fan:
             dx, dy = p.rhs(t, s[0], s[1], s[2])
             ex, ey = s[0] - p.target.x, s[1] - p.target.y
             speed = math.hypot(dx, dy)
-            out.append(((dx * ey - dy * ex) / speed if speed > 0 else 0.0, float(t)))
+            if speed == 0:  # the wind cancels the airspeed: a standstill, not an approach
+                continue
+            out.append(((dx * ey - dy * ex) / speed, float(t), math.hypot(ex, ey)))
         return out
 
     def root(self, a: float, b: float, k: int, xtol: float) -> float | None:
@@ -173,7 +175,7 @@ def _hits(problem: Zermelo, horizon: float, tol: float, refine_all: bool = False
     for a, b, k in _brackets(coarse):
         h = coarse.root(a, b, k, xtol=1e-10)
         m = coarse.misses(h) if h is not None else []
-        if len(m) > k and abs(m[k][0]) <= 1e-5 * max(problem.distance, 1.0):
+        if len(m) > k and m[k][2] <= 1e-5 * max(problem.distance, 1.0):
             candidates.append((m[k][1], h, k))
     fine = _Fan(problem, horizon, RTOL)
     hits = []
@@ -186,7 +188,7 @@ def _hits(problem: Zermelo, horizon: float, tol: float, refine_all: bool = False
             root = fine.root(h - width, h + width, k, xtol=1e-15)
             if root is not None:
                 m = fine.misses(root)
-                if len(m) > k and abs(m[k][0]) <= tol:
+                if len(m) > k and m[k][2] <= tol:
                     hits.append((m[k][1], root % (2 * math.pi), True))
                 break
     return hits, coarse.nfev + fine.nfev
