@@ -147,6 +147,23 @@ def machine():
     )
 
 
+TARGET_SHOOTING_MS = 50.0
+
+
+def _shooting_ms(repeats: int) -> float:
+    """Best wall time (ms) of the indirect shooting on the zermeloOne field."""
+    from flightopt.problems.zermelo_cases import CASES
+    from flightopt.solvers.shooting import zermelo as shooting
+
+    problem = next(c.problem for c in CASES if c.id == "propt_zermelo_one")
+    best = math.inf
+    for _ in range(repeats):
+        start = time.perf_counter()
+        shooting.solve(problem)
+        best = min(best, time.perf_counter() - start)
+    return best * 1e3
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--n", type=int, default=1000, help="closed-form batch (default 1000)")
@@ -233,6 +250,12 @@ def main(argv=None):
         f"{args.sub / rate_ipopt * 1e3 / args.sub:.1f} ms per solve."
     )
     met = ratio >= TARGET_SPEEDUP and np.max(miss) <= TOL_MISS and not bad_closed.any()
+    shooting_ms = _shooting_ms(3 if args.quick else 10)
+    print(
+        f"- shooting on a smooth non-linear field (PROPT zermeloOne, w = exp(−x² − y² + 0.25)),"
+        f" whole solve with its fan of extremals: {shooting_ms:.0f} ms per solve (target "
+        f"{TARGET_SHOOTING_MS:g} ms: {'met' if shooting_ms <= TARGET_SHOOTING_MS else 'NOT met'})"
+    )
     print()
     print(
         f"targets (closed form ≥ {TARGET_SPEEDUP:g}× IPOPT solves/s, ODE miss ≤ {TOL_MISS:g}, "

@@ -21,3 +21,16 @@ def test_landing_benchmark_quick_run_finds_no_failures():
     batch_rows = [line for line in out.stdout.splitlines() if "solve_batch" in line]
     assert len(batch_rows) == 3
     assert all(line.split()[-1] == "0" for line in batch_rows)  # zero failures
+
+
+def test_zermelo_benchmark_quick_run():
+    out = subprocess.run(
+        [sys.executable, str(ROOT / "bench" / "zermelo.py"), "--quick"],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert out.returncode == 0, out.stderr
+    closed = next(line for line in out.stdout.splitlines() if "closed form (batch)" in line)
+    assert closed.split()[-1] == "0"  # no failure of the closed form
+    assert "shooting on a smooth non-linear field" in out.stdout

@@ -149,3 +149,18 @@ def test_bad_wind_definitions_are_clear_errors(wind, message):
     with pytest.raises(InvalidInputError) as info:
         loads(text)
     assert str(info.value).startswith(message)
+
+
+def test_time_varying_wind():
+    """A uniform wind u = −a·t has no gradient, so the optimal heading is constant
+    (β̇ = 0); straight at the target on the x axis, x(T) = V T − a T²/2 = d gives
+    T = (V − sqrt(V² − 2 a d))/a."""
+    from flightopt.models.wind_expression import Expression
+
+    a, d = 0.1, 2.0
+    wind = Expression(f"-{a} * t", "0")
+    assert wind.time_dependent
+    result = flightopt.solve(_problem(wind, (0.0, 0.0), target=(d, 0.0)))
+    assert result.success, result.message
+    assert result["final_time"] == pytest.approx((1 - math.sqrt(1 - 2 * a * d)) / a, rel=1e-10)
+    assert result["initial_heading_deg"] % 360 == pytest.approx(0.0, abs=1e-7)

@@ -30,12 +30,16 @@ RTOL = 1e-12
 ATOL = 1e-12
 FAN = 36
 """Initial headings sampled around the circle (10° apart)."""
-COARSE_RTOL = 1e-8
+COARSE_RTOL = 1e-6
+COARSE_XTOL = 1e-7
+"""The fan and a first root per bracket are found at this tolerance and to this width in
+the heading (rad): enough to tell the extremals apart and to rank them."""
 HORIZON = 10.0
 """The extremals are followed for HORIZON × the still-air time distance/airspeed."""
 MAX_APPROACHES = 2
-"""Closest approaches followed per extremal: a path may pass the target once before it
-curls back to it (around a vortex), rarely more."""
+"""Closest approaches followed per extremal: the fastest path may reach the target on
+an extremal's second approach (seen in the linear shear: following only the first
+missed the minimum for 3 of 32 start/target pairs, tests/test_zermelo_agree.py)."""
 
 
 def applies(problem: Zermelo) -> str | None:
@@ -166,14 +170,14 @@ def _hits(problem: Zermelo, horizon: float, tol: float, refine_all: bool = False
     """(T, β0) of the extremals through the target, the fastest ones refined to full
     precision; and the number of function evaluations.
 
-    The fan and a first root per bracket use a loose tolerance (rtol 1e-8: enough to tell
-    the extremals apart); only candidates within 1e-5 of the fastest time are solved
-    again at rtol 1e-12, from a narrow bracket around the coarse root.
+    The fan and a first root per bracket use a loose tolerance (COARSE_RTOL, COARSE_XTOL);
+    only candidates within 1e-5 of the fastest time are solved again at rtol 1e-12, from
+    a narrow bracket around the coarse root.
     """
     coarse = _Fan(problem, horizon, COARSE_RTOL)
     candidates = []
     for a, b, k in _brackets(coarse):
-        h = coarse.root(a, b, k, xtol=1e-10)
+        h = coarse.root(a, b, k, xtol=COARSE_XTOL)
         m = coarse.misses(h) if h is not None else []
         if len(m) > k and m[k][2] <= 1e-5 * max(problem.distance, 1.0):
             candidates.append((m[k][1], h, k))
@@ -184,7 +188,7 @@ def _hits(problem: Zermelo, horizon: float, tol: float, refine_all: bool = False
         if T > best * (1 + 1e-5) and not refine_all:
             hits.append((T, h % (2 * math.pi), False))
             continue
-        for width in (1e-7, 1e-5, 1e-3):
+        for width in (1e-6, 1e-4, 1e-2):
             root = fine.root(h - width, h + width, k, xtol=1e-15)
             if root is not None:
                 m = fine.misses(root)
