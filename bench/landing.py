@@ -41,15 +41,13 @@ from __future__ import annotations
 
 import argparse
 import math
-import os
-import platform
 import time
 import warnings
 
 import numpy as np
-import scipy
 from scipy.optimize import fsolve
 
+from _machine import machine
 from flightopt.problems.landing import Environment, InitialState, SoftLanding, Vehicle
 from flightopt.result import Status
 from flightopt.solvers.closed_form import landing
@@ -427,20 +425,6 @@ def outside_seed_domain(s, idx):
     """Drag cases the seeds' formulas do not cover (rising start, faster than terminal)."""
     vt = np.sqrt(s["g"][idx] * s["m0"][idx] / s["R"][idx])
     return (s["V"][idx] > 0) | (-s["V"][idx] >= vt)
-
-
-def machine():
-    cpu = platform.processor() or "unknown CPU"
-    try:
-        with open("/proc/cpuinfo") as f:
-            names = [line.split(":", 1)[1].strip() for line in f if line.startswith("model name")]
-        cpu = names[0] if names else cpu
-    except OSError:
-        pass
-    return (
-        f"{cpu}, {os.cpu_count()} logical cores; {platform.system()} {platform.release()}; "
-        f"Python {platform.python_version()}, NumPy {np.__version__}, SciPy {scipy.__version__}"
-    )
 
 
 def main(argv=None):

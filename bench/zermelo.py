@@ -30,15 +30,13 @@ from __future__ import annotations
 
 import argparse
 import math
-import os
-import platform
 import time
 
 import casadi
 import numpy as np
-import scipy
 from scipy.integrate import solve_ivp
 
+from _machine import machine
 from flightopt.solvers.closed_form import zermelo_shear as zs
 
 AIRSPEED, RATE = 1.0, 1.0
@@ -132,21 +130,6 @@ def solve_ipopt(problem, x0, y0):
     return float(value), opti.stats()["return_status"]
 
 
-def machine():
-    cpu = platform.processor() or "unknown CPU"
-    try:
-        with open("/proc/cpuinfo") as f:
-            names = [line.split(":", 1)[1].strip() for line in f if line.startswith("model name")]
-        cpu = names[0] if names else cpu
-    except OSError:
-        pass
-    return (
-        f"{cpu}, {os.cpu_count()} logical cores; {platform.system()} {platform.release()}; "
-        f"Python {platform.python_version()}, NumPy {np.__version__}, SciPy {scipy.__version__}, "
-        f"CasADi {casadi.__version__}"
-    )
-
-
 TARGET_SHOOTING_MS = 50.0
 
 
@@ -183,7 +166,7 @@ def main(argv=None):
         f"N = {args.n} starts in x ∈ {list(BOX_X)}, y ∈ {list(BOX_Y)}, "
         f"IPOPT subsample = {args.sub}, seed = {args.seed}"
     )
-    print(f"machine: {machine()}")
+    print(f"machine: {machine(CasADi=casadi.__version__)}")
 
     def closed():
         return zs.minimum_time(xs, ys, 0.0, 0.0, AIRSPEED, RATE)
