@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import numpy as np
+
 from . import solvers, verification
 from .result import Result, Status
 
@@ -15,7 +17,11 @@ def solve(problem, method: str = "auto") -> Result:
     boundary conditions; otherwise `message` says why. Raises `UnknownMethodError` for a
     method that does not exist or does not apply to the problem.
     """
-    raw = solvers.run(problem, method)
-    if raw.status is not Status.UNVERIFIED:
-        return raw
-    return raw.with_verification(verification.verify(problem, raw))
+    # Floating-point warnings (overflow on a rejected trial step, NaN in an extreme trial
+    # flight) are not the user's business: what counts is the status, and a success has
+    # passed the re-simulation.
+    with np.errstate(all="ignore"):
+        raw = solvers.run(problem, method)
+        if raw.status is not Status.UNVERIFIED:
+            return raw
+        return raw.with_verification(verification.verify(problem, raw))
