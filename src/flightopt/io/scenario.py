@@ -15,6 +15,8 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import FlightoptError, InvalidInputError
+from ..models import wind
+from ..problems import _validate as check
 from ..problems.landing import Environment, InitialState, SoftLanding, Vehicle
 from ..problems.zermelo import Point, Zermelo
 from .units import to_si
@@ -113,22 +115,16 @@ ZERMELO_SCHEMA: dict[str, Any] = {
 
 
 def _wind(spec: dict[str, Any], base_dir: Path):
-    from ..models import wind
-
+    """The wind field of a `[wind]` section (its keys already checked against the model)."""
     model = spec.pop("model")
-    if model == "uniform":
-        return wind.Uniform(spec["u"], spec["v"])
-    if model == "linear-shear":
-        from ..problems import _validate as check
-
-        return wind.LinearShear(check.number("wind.rate", spec["rate"]))
-    if model == "rankine-vortex":
-        from ..problems import _validate as check
-
-        for key in spec:
-            check.number(f"wind.{key}", spec[key])
-        check.positive("wind.core_radius", spec["core_radius"])
-        return wind.RankineVortex(**spec)
+    if model in ("uniform", "linear-shear", "rankine-vortex"):
+        numbers = {key: check.number(f"wind.{key}", value) for key, value in spec.items()}
+        if model == "uniform":
+            return wind.Uniform(**numbers)
+        if model == "linear-shear":
+            return wind.LinearShear(**numbers)
+        check.positive("wind.core_radius", numbers["core_radius"])
+        return wind.RankineVortex(**numbers)
     if model == "expression":
         from ..models.wind_expression import Expression
 
