@@ -198,6 +198,54 @@ def test_random_document_loads_or_raises_flightopt_error(document):
     assert_loads_or_input_error(to_toml(document))
 
 
+ZERMELO_KEYS = {
+    "vehicle": ["airspeed"],
+    "wind": ["model", "u", "v", "rate", "x0", "y0", "circulation", "core_radius", "file"],
+    "start": ["x", "y"],
+    "target": ["x", "y"],
+    "solver": ["method"],
+}
+WIND_MODELS = ["uniform", "linear-shear", "rankine-vortex", "expression", "grid"]
+
+
+@st.composite
+def mutated_zermelos(draw) -> dict:
+    """A valid-looking Zermelo document (any wind model), then a few random changes."""
+    doc: dict = {
+        "problem": "zermelo",
+        "vehicle": {"airspeed": 1.0},
+        "wind": {
+            "model": draw(st.sampled_from(WIND_MODELS)),
+            "rate": 1.0,
+            "u": "y",
+            "circulation": 1.0,
+            "core_radius": 0.5,
+        },
+        "start": {"x": 3.5, "y": -1.8},
+        "target": {"x": 0.0, "y": 0.0},
+    }
+    for _ in range(draw(st.integers(1, 5))):
+        section = draw(st.sampled_from(list(ZERMELO_KEYS)))
+        key = draw(st.one_of(st.sampled_from(ZERMELO_KEYS[section]), keys))
+        table = doc.setdefault(section, {})
+        if isinstance(table, dict):
+            table[key] = draw(
+                st.one_of(
+                    unit_strings,
+                    values,
+                    st.sampled_from(WIND_MODELS),
+                    st.sampled_from(["x*y", "exp(-x**2)", "t", "__import__('os')", "x.y", "1/0"]),
+                )
+            )
+    return doc
+
+
+@FUZZ
+@given(mutated_zermelos())
+def test_mutated_zermelo_loads_or_raises_flightopt_error(document):
+    assert_loads_or_input_error(to_toml(document))
+
+
 @FUZZ
 @given(mutated_soft_landings())
 def test_mutated_soft_landing_loads_or_raises_flightopt_error(document):
