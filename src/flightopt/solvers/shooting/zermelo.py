@@ -179,7 +179,10 @@ def _hits(problem: Zermelo, horizon: float, tol: float, refine_all: bool = False
     for a, b, k in _brackets(coarse):
         h = coarse.root(a, b, k, xtol=COARSE_XTOL)
         m = coarse.misses(h) if h is not None else []
-        if len(m) > k and m[k][2] <= 1e-5 * max(problem.distance, 1.0):
+        # A loose filter (the coarse flight is only good to ~1e-6 relative; spurious sign
+        # changes, where the k-th approach jumps, miss by a good fraction of the
+        # distance): the fine stage confirms every hit to `tol`.
+        if len(m) > k and m[k][2] <= 1e-3 * max(problem.distance, 1.0):
             candidates.append((m[k][1], h, k))
     fine = _Fan(problem, horizon, RTOL)
     hits = []
