@@ -104,6 +104,9 @@ class _Fan:
         if getattr(problem.wind, "bounds", None) is not None:
             problem = dataclasses.replace(problem, wind=_ClampedWind(problem.wind))
         self.problem, self.horizon, self.rtol, self.nfev = problem, horizon, rtol, 0
+        self._seen: dict[float, tuple[list, object]] = {}
+        """misses and solution per heading: Brent's method ends on a heading it has
+        flown, and the answer's heading law comes from that same flight."""
         domain = _domain_event(problem)
         self.events = [_approach_event(problem)] + ([domain] if domain else [])
 
@@ -124,10 +127,13 @@ class _Fan:
 
     def misses(self, heading0: float) -> list[tuple[float, float, float]]:
         """(signed miss, time, distance) at each closest approach, in order."""
+        if heading0 in self._seen:
+            return self._seen[heading0][0]
         p = self.problem
         try:
-            sol = self.extremal(heading0)
+            sol = self.extremal(heading0, dense=self.rtol == RTOL)
         except FlightoptError:  # left the domain of the wind field
+            self._seen[heading0] = ([], None)
             return []
         out = []
         for t, s in zip(
@@ -139,7 +145,12 @@ class _Fan:
             if speed == 0:  # the wind cancels the airspeed: a standstill, not an approach
                 continue
             out.append(((dx * ey - dy * ex) / speed, float(t), math.hypot(ex, ey)))
+        self._seen[heading0] = (out, sol)
         return out
+
+    def flight(self, heading0: float):
+        """The (dense) solution already flown from `heading0`, if any."""
+        return self._seen.get(heading0, (None, None))[1]
 
     def root(self, a: float, b: float, k: int, xtol: float) -> float | None:
         """The heading in [a, b] whose k-th closest approach hits the target."""
@@ -167,8 +178,9 @@ def _brackets(fan: _Fan) -> list[tuple[float, float, int]]:
 
 
 def _hits(problem: Zermelo, horizon: float, tol: float, refine_all: bool = False):
-    """(T, β0) of the extremals through the target, the fastest ones refined to full
-    precision; and the number of function evaluations.
+    """(T, β0, refined, flight) of the extremals through the target, the fastest ones
+    refined to full precision (with their dense solution); and the number of function
+    evaluations.
 
     The fan and a first root per bracket use a loose tolerance (COARSE_RTOL, COARSE_XTOL);
     only candidates within 1e-5 of the fastest time are solved again at rtol 1e-12, from
@@ -189,14 +201,14 @@ def _hits(problem: Zermelo, horizon: float, tol: float, refine_all: bool = False
     best = min((c[0] for c in candidates), default=math.inf)
     for T, h, k in sorted(candidates):
         if T > best * (1 + 1e-5) and not refine_all:
-            hits.append((T, h % (2 * math.pi), False))
+            hits.append((T, h % (2 * math.pi), False, None))
             continue
         for width in (1e-6, 1e-4, 1e-2):
             root = fine.root(h - width, h + width, k, xtol=1e-15)
             if root is not None:
                 m = fine.misses(root)
                 if len(m) > k and m[k][2] <= tol:
-                    hits.append((m[k][1], root % (2 * math.pi), True))
+                    hits.append((m[k][1], root % (2 * math.pi), True, fine.flight(root)))
                 break
     return hits, coarse.nfev + fine.nfev
 
@@ -206,7 +218,7 @@ def extremals(problem: Zermelo) -> list[tuple[float, float]]:
     fastest first, each refined to full precision (for reports on local optima)."""
     horizon = HORIZON * problem.distance / problem.airspeed
     found, _ = _hits(problem, horizon, 1e-9 * max(problem.distance, 1.0), refine_all=True)
-    return sorted((T, h) for T, h, refined in found if refined)
+    return sorted((T, h) for T, h, refined, _ in found if refined)
 
 
 def heading_law(problem: Zermelo, heading0: float, final_time: float):
@@ -244,7 +256,7 @@ def solve(problem: Zermelo) -> Result:
         )
     horizon = HORIZON * d / problem.airspeed
     found, nfev = _hits(problem, horizon, tol=1e-9 * max(d, 1.0))
-    hits = [(T, h) for T, h, refined in found if refined]
+    hits = [(T, h, sol) for T, h, refined, sol in found if refined]
     stats = {"nfev": nfev, "extremals": len(found)}
     if not hits:
         stats["wall_time"] = time.perf_counter() - start
@@ -257,8 +269,7 @@ def solve(problem: Zermelo) -> Result:
             "the target is out of the wind field's domain",
             stats=stats,
         )
-    final_time, heading0 = min(hits)
-    sol = _Fan(problem, horizon, RTOL).extremal(heading0, t_end=final_time, dense=True)
+    final_time, heading0, sol = min(hits, key=lambda hit: hit[0])
     t = np.linspace(0.0, final_time, 400)
     x, y, heading = sol.sol(t)
     values = {
