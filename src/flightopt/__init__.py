@@ -13,7 +13,7 @@
 from ._version import __version__
 from .api import solve
 from .errors import FlightoptError, InvalidInputError, UnknownMethodError
-from .problems import Environment, InitialState, SoftLanding, Vehicle
+from .problems import Environment, InitialState, Point, SoftLanding, Vehicle, Zermelo
 from .result import Result, Status, Trajectory, Verification
 
 __all__ = [
@@ -21,6 +21,7 @@ __all__ = [
     "FlightoptError",
     "InitialState",
     "InvalidInputError",
+    "Point",
     "Result",
     "SoftLanding",
     "Status",
@@ -28,6 +29,7 @@ __all__ = [
     "UnknownMethodError",
     "Vehicle",
     "Verification",
+    "Zermelo",
     "__version__",
     "solve",
 ]
