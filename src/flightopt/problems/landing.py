@@ -159,6 +159,16 @@ class SoftLanding:
         height = init.altitude + max(init.velocity, 0.0) ** 2 / (2 * env.gravity)
         return 2 * env.drag_coefficient * height / self.vehicle.mass
 
+    STIFFNESS_LIMIT: ClassVar[float] = 1e5
+    """Above this `drag_stiffness` integrators of this problem should be implicit (Radau):
+    a slow, drag-dominated fall holds DOP853 to stability-limited steps. Measured on two
+    shootings: at 3.5e5 (a 20 606 s fall) DOP853 took 5.0 s and 660 000 evaluations,
+    Radau 0.38 s; at 3.8e4 DOP853 took 3.4 s, Radau 7.2 s."""
+
+    @property
+    def stiff(self) -> bool:
+        return self.drag_stiffness > self.STIFFNESS_LIMIT
+
     def inertial_mass(self, propellant_used):
         """The mass in the equations of motion after burning `propellant_used` kg."""
         if self.vehicle.constant_mass:

@@ -19,13 +19,12 @@ RTOL = 1e-12
 ATOL = 1e-12
 INTEGRATOR = "DOP853"
 STIFF_INTEGRATOR = "Radau"
-STIFFNESS_LIMIT = 1e5
-"""Above this `SoftLanding.drag_stiffness` the fall is re-simulated with Radau (implicit):
-DOP853 would be held to tiny steps by stability, not accuracy."""
+"""For `SoftLanding.stiff` problems: DOP853 would be held to tiny steps by stability,
+not accuracy."""
 
 
 def integrator(problem: SoftLanding) -> str:
-    return STIFF_INTEGRATOR if problem.drag_stiffness > STIFFNESS_LIMIT else INTEGRATOR
+    return STIFF_INTEGRATOR if problem.stiff else INTEGRATOR
 
 
 RELATIVE_TOLERANCE = 1e-8

@@ -19,16 +19,12 @@ RTOL = 1e-12
 ATOL = 1e-12
 METHOD = "DOP853"
 STIFF_METHOD = "Radau"
-STIFFNESS_LIMIT = 1e5
-"""Above this `SoftLanding.drag_stiffness` the implicit Radau method is used: a slow,
-drag-dominated fall holds DOP853 to stability-limited steps. Measured on two shootings:
-at a stiffness of 3.5e5 (a 20 606 s fall) DOP853 took 5.0 s and 660 000 evaluations,
-Radau 0.38 s; at 3.8e4 DOP853 took 3.4 s, Radau 7.2 s. LSODA is faster still but missed
-the touchdown velocity by 2.6e-5 m/s where these two agree to 1e-12."""
+"""For `SoftLanding.stiff` problems. LSODA was tried too: faster still, but it missed the
+touchdown velocity by 2.6e-5 m/s where DOP853 and Radau agree to 1e-12."""
 
 
 def integrator(problem: SoftLanding) -> str:
-    return STIFF_METHOD if problem.drag_stiffness > STIFFNESS_LIMIT else METHOD
+    return STIFF_METHOD if problem.stiff else METHOD
 
 
 NEVER = 1e9
