@@ -14,6 +14,7 @@ import numpy as np
 
 from ...problems.landing import SoftLanding
 from ...result import Result, Status
+from .. import _landing_messages as messages
 from . import _landing_codes as codes
 from . import landing_constant_mass, landing_drag, landing_variable_mass
 
@@ -95,26 +96,14 @@ def applies(problem: SoftLanding) -> str | None:
 
 def infeasibility_reason(problem: SoftLanding, code: int, propellant_needed: float) -> str:
     """The physical reason, in words a user can act on, for a non-zero outcome code."""
-    veh, g = problem.vehicle, problem.environment.gravity
     if code == codes.LOW_THRUST:
-        ratio = veh.max_thrust / (veh.mass * g)
-        return (
-            f"thrust-to-weight ratio {ratio:.3g} < 1: a constant-mass rocket cannot stop; "
-            "raise vehicle.max_mass_flow or vehicle.exhaust_velocity"
-        )
+        return messages.low_thrust(problem)
     if code == codes.NO_PROPELLANT:
-        return (
-            f"needs {propellant_needed:.4g} kg of propellant, has {veh.propellant:.4g} kg "
-            "(vehicle.mass − vehicle.dry_mass)"
-        )
+        return messages.missing_propellant(problem, propellant_needed)
     if code == codes.AT_REST_ON_GROUND:
-        return "already at rest on the ground (altitude 0, velocity 0): there is no descent"
+        return messages.AT_REST
     if code == codes.BELOW_STOPPING_CURVE:
-        speed = impact_speed_immediate_burn(problem)
-        return (
-            "already below the stopping curve at t = 0: start the burn immediately and it "
-            f"still reaches the ground at {speed:.3g} m/s"
-        )
+        return messages.below_stopping_curve(impact_speed_immediate_burn(problem))
     return applies(problem) or f"no admissible solution (code {code})"
 
 

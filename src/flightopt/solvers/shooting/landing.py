@@ -25,6 +25,7 @@ from scipy.optimize import brentq
 
 from ...problems.landing import SoftLanding
 from ...result import Result, Status
+from .. import _landing_messages as messages
 from . import landing_flight as flight
 
 METHOD = "shooting"
@@ -46,17 +47,9 @@ def applies(problem: SoftLanding) -> str | None:
 def _precheck(problem: SoftLanding) -> None:
     veh, init = problem.vehicle, problem.initial
     if init.altitude == 0 and init.velocity == 0:
-        raise _NoSolution(
-            Status.INFEASIBLE,
-            "already at rest on the ground (altitude 0, velocity 0): there is no descent",
-        )
+        raise _NoSolution(Status.INFEASIBLE, messages.AT_REST)
     if veh.constant_mass and veh.max_thrust <= veh.mass * problem.environment.gravity:
-        ratio = veh.max_thrust / (veh.mass * problem.environment.gravity)
-        raise _NoSolution(
-            Status.INFEASIBLE,
-            f"thrust-to-weight ratio {ratio:.3g} < 1: a constant-mass rocket cannot stop; "
-            "raise vehicle.max_mass_flow or vehicle.exhaust_velocity",
-        )
+        raise _NoSolution(Status.INFEASIBLE, messages.low_thrust(problem))
 
 
 class _Shooting:
@@ -117,14 +110,6 @@ class _Shooting:
         return float(t_switch)
 
 
-def _below_the_curve(problem: SoftLanding) -> str:
-    speed = flight.immediate_burn_impact_speed(problem)
-    return (
-        "already below the stopping curve at t = 0: start the burn immediately and it "
-        f"still reaches the ground at {speed:.3g} m/s"
-    )
-
-
 def _solve(problem: SoftLanding) -> tuple[dict[str, float], int]:
     _precheck(problem)
     fall = flight.FreeFall(problem)
@@ -142,7 +127,8 @@ def _solve(problem: SoftLanding) -> tuple[dict[str, float], int]:
         t_switch = shooting.switch_time(ground.t)
     except _NoSolution as exc:
         if exc.status is Status.INFEASIBLE:
-            raise _NoSolution(exc.status, _below_the_curve(problem)) from None
+            speed = flight.immediate_burn_impact_speed(problem)
+            raise _NoSolution(exc.status, messages.below_stopping_curve(speed)) from None
         raise
     end = shooting.flight(t_switch)
     if end.reason not in ("stop", "ground"):
@@ -153,11 +139,7 @@ def _solve(problem: SoftLanding) -> tuple[dict[str, float], int]:
         )
     veh, used = problem.vehicle, float(end.state[2])
     if used > veh.propellant:
-        raise _NoSolution(
-            Status.INFEASIBLE,
-            f"needs {used:.4g} kg of propellant, has {veh.propellant:.4g} kg "
-            "(vehicle.mass − vehicle.dry_mass)",
-        )
+        raise _NoSolution(Status.INFEASIBLE, messages.missing_propellant(problem, used))
     values = {
         "switch_time": t_switch,
         "final_time": end.t,
