@@ -34,6 +34,9 @@ COARSE_RTOL = 1e-6
 COARSE_XTOL = 1e-7
 """The fan and a first root per bracket are found at this tolerance and to this width in
 the heading (rad): enough to tell the extremals apart and to rank them."""
+FINE_XTOL = 1e-12
+"""The final root in the heading (rad): the miss then moves by about 1e-12 of the
+distance, far inside the 1e-9 the hit must meet."""
 HORIZON = 10.0
 """The extremals are followed for HORIZON × the still-air time distance/airspeed."""
 MAX_APPROACHES = 2
@@ -204,7 +207,7 @@ def _hits(problem: Zermelo, horizon: float, tol: float, refine_all: bool = False
             hits.append((T, h % (2 * math.pi), False, None))
             continue
         for width in (1e-6, 1e-4, 1e-2):
-            root = fine.root(h - width, h + width, k, xtol=1e-15)
+            root = fine.root(h - width, h + width, k, xtol=FINE_XTOL)
             if root is not None:
                 m = fine.misses(root)
                 if len(m) > k and m[k][2] <= tol:
