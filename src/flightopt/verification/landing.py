@@ -109,9 +109,10 @@ def tolerances(problem: SoftLanding, t_final: float, final_mass: float) -> dict[
     """
     length, speed = scales(problem)
     m_final = final_mass if final_mass > 0 else problem.vehicle.mass
-    a_max = problem.vehicle.max_thrust / problem.inertial_mass(problem.vehicle.mass - m_final)
+    a_max = float(
+        problem.vehicle.max_thrust / problem.inertial_mass(problem.vehicle.mass - m_final)
+    )
     dt = 4 * float(np.finfo(float).eps) * t_final
-    a_max = float(a_max)
     return {
         "altitude_error": RELATIVE_TOLERANCE * length + speed * dt,
         "velocity_error": RELATIVE_TOLERANCE * speed + a_max * dt,
@@ -134,13 +135,12 @@ def verify(problem: SoftLanding, result: Result) -> Verification:
         trajectory, end = simulate(problem, t_switch, t_final)
     except _Unintegrable as exc:
         errors = dict.fromkeys(tol, float("nan"))
-        m_final = result.quantities.get("final_mass", float("nan"))
         return Verification(
             False,
             errors,
             tol,
             f"the re-simulation could not be carried out ({exc}); the final "
-            f"mass {m_final:.3g} kg is too close to 0 to fly: set "
+            f"mass {final_mass:.3g} kg is too close to 0 to fly: set "
             "vehicle.dry_mass to the real empty mass",
         )
     errors = {
