@@ -42,6 +42,10 @@ class Trajectory:
     controls: Mapping[str, np.ndarray] = field(default_factory=dict)
     events: Mapping[str, float] = field(default_factory=dict)
     """Named instants, e.g. ``{"switch": t*}``."""
+    costates: Mapping[str, np.ndarray] = field(default_factory=dict)
+    """Costate estimates λ (H = L + λ·f, λ(T) = ∂φ/∂x) where the method gives them."""
+    switching: Mapping[str, np.ndarray] = field(default_factory=dict)
+    """Switching functions ∂H/∂u per control, from the costates."""
 
     def __getitem__(self, name: str) -> np.ndarray:
         if name == "t":
@@ -89,6 +93,10 @@ class Result:
     control_laws: Mapping[str, Callable] = field(default_factory=dict)
     """The solution's controls as functions of time (e.g. ``heading(t)`` in rad), which
     the verification re-simulates."""
+
+    solution: object | None = None
+    """The raw numerical solution where there is one (collocation: states, controls and
+    costates at the collocation points, the problem it solved)."""
 
     def __post_init__(self) -> None:
         if self.status is Status.SUCCESS and not (self.verification and self.verification.passed):

@@ -3,13 +3,19 @@
 from __future__ import annotations
 
 from ..result import Result, Verification
-from . import landing, zermelo
+from . import landing, ocp, zermelo
 
 VERIFIERS = {"soft-landing": landing.verify, "zermelo": zermelo.verify}
 
 
 def verify(problem, result: Result) -> Verification:
-    """Re-simulate `result`'s controls for `problem` and check its boundary conditions."""
+    """Re-simulate `result`'s controls for `problem` and check its boundary conditions.
+
+    A collocation answer (one that carries its `solution`) is re-flown as the general
+    optimal-control problem it solved, whatever the problem class.
+    """
+    if result.solution is not None:
+        return ocp.verify_solution(result.solution, result.solution.tolerance)
     return VERIFIERS[problem.kind](problem, result)
 
 

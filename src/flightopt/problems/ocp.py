@@ -1,0 +1,192 @@
+"""A general optimal-control problem, described once in Python.
+
+A problem is a sequence of phases (burn → coast) joined by continuity of the states they
+share. Each phase has named states and controls with bounds, dynamics written with the
+`flightopt.models` functions (so that they evaluate on CasADi symbols), a duration that
+is fixed or free, boundary conditions at its ends, path constraints and a running
+(Lagrange) cost. The problem adds free parameters and an end-point (Mayer) cost.
+
+The dynamics, costs and constraints are callables of dictionaries of symbols::
+
+    def dynamics(x, u, p, t):          # x, u, p: {name: symbol}; t: time symbol
+        return {"h": x["v"], "v": u["a"] - 1.5}
+
+`objective(ends)` gets an `Ends` view of the boundary values: ``ends.final("m")``,
+``ends.initial("h", phase="burn")``, ``ends.final_time``, ``ends.parameter("k")``. The
+cost minimised is objective + Σ ∫ lagrange dt (``maximize=True`` maximises it).
+
+Methods that apply: ``collocation`` with the transcriptions ``hermite-simpson``
+(default), ``radau`` (Legendre–Gauss–Radau) and ``trapezoidal``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from typing import ClassVar
+
+from ..errors import InvalidInputError
+
+INF = math.inf
+Bounds = tuple[float, float]
+
+
+def _bounds(key: str, value) -> Bounds:
+    """A (lo, hi) pair from a number (fixed) or a pair; lo <= hi, no NaN."""
+    if isinstance(value, int | float) and not isinstance(value, bool):
+        lo = hi = float(value)
+    else:
+        try:
+            lo, hi = (float(v) for v in value)
+        except (TypeError, ValueError):
+            raise InvalidInputError(key, "must be a number or a (lower, upper) pair", value) from None
+    if math.isnan(lo) or math.isnan(hi):
+        raise InvalidInputError(key, "bounds must not be NaN", value)
+    if lo > hi:
+        raise InvalidInputError(
+            key, f"contradictory bounds: the lower bound {lo:g} exceeds the upper {hi:g}", value
+        )
+    if lo == hi and math.isinf(lo):
+        raise InvalidInputError(key, "a fixed value must be finite", value)
+    return lo, hi
+
+
+@dataclass(frozen=True)
+class Constraint:
+    """A path constraint lo <= expression(x, u, p, t) <= hi, held at every collocation point."""
+
+    name: str
+    expression: Callable
+    lower: float = -INF
+    upper: float = INF
+
+
+@dataclass(frozen=True)
+class Phase:
+    """One arc of the trajectory.
+
+    `states` and `controls` map names to path bounds ``(lo, hi)`` (use ``(-INF, INF)``
+    for none). `initial` and `final` map state names to a fixed value or bounds at the
+    phase's ends. `duration` is a fixed value or bounds. `scale` gives reference
+    magnitudes (states, controls, ``"duration"``) where bounds do not; `guess` gives
+    initial-guess values: constants or functions of the normalised time τ ∈ [0, 1] for
+    states and controls, a number for ``"duration"``.
+    """
+
+    name: str
+    states: Mapping[str, tuple[float, float]]
+    controls: Mapping[str, tuple[float, float]]
+    dynamics: Callable
+    duration: float | tuple[float, float]
+    initial: Mapping[str, float | tuple[float, float]] = field(default_factory=dict)
+    final: Mapping[str, float | tuple[float, float]] = field(default_factory=dict)
+    lagrange: Callable | None = None
+    path: tuple[Constraint, ...] = ()
+    scale: Mapping[str, float] = field(default_factory=dict)
+    guess: Mapping[str, object] = field(default_factory=dict)
+
+    def validate(self) -> None:
+        where = f"phase '{self.name}'"
+        if not self.states:
+            raise InvalidInputError(f"{where}.states", "a phase needs at least one state")
+        overlap = set(self.states) & set(self.controls)
+        if overlap:
+            raise InvalidInputError(
+                f"{where}", f"names used both as state and control: {sorted(overlap)}"
+            )
+        for group, names in (("states", self.states), ("controls", self.controls)):
+            for name, b in names.items():
+                _bounds(f"{where}.{group}.{name}", b)
+        for end in ("initial", "final"):
+            for name, b in getattr(self, end).items():
+                if name not in self.states:
+                    raise InvalidInputError(
+                        f"{where}.{end}.{name}", f"is not a state of this phase ({', '.join(self.states)})"
+                    )
+                lo, hi = _bounds(f"{where}.{end}.{name}", b)
+                plo, phi = _bounds(f"{where}.states.{name}", self.states[name])
+                if hi < plo or lo > phi:
+                    raise InvalidInputError(
+                        f"{where}.{end}.{name}",
+                        f"contradicts the path bounds [{plo:g}, {phi:g}] of {name}",
+                        b,
+                    )
+        lo, _ = _bounds(f"{where}.duration", self.duration)
+        if lo < 0:
+            raise InvalidInputError(f"{where}.duration", "must be >= 0", self.duration)
+        for c in self.path:
+            _bounds(f"{where}.path.{c.name}", (c.lower, c.upper))
+
+    def bounds(self, name: str) -> Bounds:
+        if name in self.states:
+            return _bounds(name, self.states[name])
+        return _bounds(name, self.controls[name])
+
+    def end_bounds(self, end: str, name: str) -> Bounds:
+        """Bounds of state `name` at the phase's `end` ("initial" or "final")."""
+        given = getattr(self, end).get(name)
+        path = self.bounds(name)
+        if given is None:
+            return path
+        lo, hi = _bounds(name, given)
+        return max(lo, path[0]), min(hi, path[1])
+
+    @property
+    def duration_bounds(self) -> Bounds:
+        return _bounds("duration", self.duration)
+
+
+@dataclass(frozen=True)
+class OptimalControlProblem:
+    """Phases in time order, an end-point cost, free parameters.
+
+    Consecutive phases are linked by continuity of every state they share, and the next
+    phase starts when the previous one ends; the first starts at `start_time`.
+    `objective_scale` is the magnitude of the cost (for the NLP's scaling; estimated from
+    the guess when not given).
+    """
+
+    phases: tuple[Phase, ...]
+    objective: Callable | None = None
+    parameters: Mapping[str, tuple[float, float]] = field(default_factory=dict)
+    parameter_guess: Mapping[str, float] = field(default_factory=dict)
+    maximize: bool = False
+    name: str = "optimal control problem"
+    start_time: float = 0.0
+    objective_scale: float | None = None
+    boundary: tuple[Constraint, ...] = ()
+    """End-point constraints lo <= expression(ends) <= hi (see `Ends`)."""
+    groups: tuple[tuple[str, int, int], ...] = ()
+    """(name, first, last) phase indices that stand for one phase of an original
+    problem split into arcs (switching-structure refinement): `Ends` resolves that name,
+    or its index among the groups, to the first arc for initial values and to the last
+    for final ones."""
+
+    kind: ClassVar[str] = "ocp"
+    QUANTITIES: ClassVar[dict[str, str]] = {"objective": "", "final_time": "s"}
+
+    def __post_init__(self) -> None:
+        if not self.phases:
+            raise InvalidInputError("phases", "an optimal-control problem needs a phase")
+        names = [ph.name for ph in self.phases]
+        if len(set(names)) != len(names):
+            raise InvalidInputError("phases", f"phase names must be unique, got {names}")
+        for ph in self.phases:
+            ph.validate()
+        for name, b in self.parameters.items():
+            _bounds(f"parameters.{name}", b)
+        if self.objective is None and all(ph.lagrange is None for ph in self.phases):
+            raise InvalidInputError("objective", "give an objective or a lagrange cost")
+
+    def phase_index(self, phase: int | str, end: str = "final") -> int:
+        if self.groups:
+            for i, (name, first, last) in enumerate(self.groups):
+                if phase == name or (isinstance(phase, int) and phase % len(self.groups) == i):
+                    return first if end == "initial" else last
+        if isinstance(phase, int):
+            return phase % len(self.phases)
+        for i, ph in enumerate(self.phases):
+            if ph.name == phase:
+                return i
+        raise InvalidInputError("phase", f"no phase named '{phase}'")

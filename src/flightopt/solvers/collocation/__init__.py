@@ -1,0 +1,191 @@
+"""Direct collocation with CasADi and IPOPT: our own thin layer.
+
+`solve_problem` is the whole pipeline: a first solve on a uniform mesh from a guess that
+needs nothing from the user, then — when a control sits on its bounds — detection of the
+switching structure and a second solve with one phase per arc and the switching times
+free, so that switches are exact instead of smeared over a mesh interval. `solve` wraps
+it into a `Result` for a general `OptimalControlProblem`; the problem classes (soft
+landing, Goddard, …) formulate themselves as one and call `solve_problem` too.
+
+Options (all methods): ``intervals`` (per phase, default 50), ``refine`` (default True),
+``guess`` (an earlier `Result` or `Solution`: warm start, e.g. continuation over a
+parameter), ``tolerance`` (relative, of the verification; default 1e-6).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from ...result import Result, Status, Trajectory
+from . import switching
+from .direct import Failure, solve_ocp
+from .solution import Solution
+from .transcription import METHODS
+
+DEFAULT_INTERVALS = 50
+OPTIONS = ("intervals", "refine", "guess", "tolerance")
+
+_FAILURE_ADVICE = {
+    "Maximum_Iterations_Exceeded": "IPOPT hit its iteration limit; give a better guess "
+    "(guess=an earlier result for a nearby problem), more intervals, or check the bounds",
+    "Restoration_Failed": "IPOPT could not find a feasible point near the guess; the "
+    "constraints may contradict each other, or the guess is far off",
+    "Infeasible_Problem_Detected": "no trajectory satisfies the constraints",
+    "Invalid_Number_Detected": "the dynamics or cost gave NaN or infinity (a division by "
+    "zero mass or an overflow?); tighten the bounds so the model stays defined",
+    "Diverging_Iterates": "the cost can improve without limit; bound the states, controls "
+    "or duration",
+    "Search_Direction_Becomes_Too_Small": "IPOPT stalled; try another transcription or "
+    "more intervals",
+}
+
+
+@dataclass(frozen=True)
+class Outcome:
+    """A collocation pipeline's answer: the solution it ends on and what happened."""
+
+    solution: Solution | None
+    failure: Failure | None
+    structure: str
+    first: Solution | None
+    note: str
+
+    @property
+    def switch_times(self) -> list[float]:
+        if self.solution is None:
+            return []
+        return [ph.end for ph in self.solution.phases[:-1]]
+
+
+def _as_solution(guess):
+    if guess is None or isinstance(guess, Solution):
+        return guess
+    sol = getattr(guess, "solution", None)
+    if isinstance(sol, Solution):
+        return sol
+    raise TypeError("guess must be an earlier collocation Result or Solution")
+
+
+def solve_problem(problem, method="hermite-simpson", intervals=DEFAULT_INTERVALS,
+                  refine=True, guess=None, tolerance=1e-6) -> Outcome:
+    if method not in METHODS:
+        raise ValueError(f"unknown transcription {method!r}; choose one of {', '.join(METHODS)}")
+    # A warm start is interpolated in time, so it may come from a different phase split.
+    first = solve_ocp(problem, method, intervals, warm=_as_solution(guess))
+    if isinstance(first, Failure):
+        return Outcome(None, first, "", None, "")
+    first = replace(first, tolerance=tolerance)
+    if not refine:
+        return Outcome(first, None, "", first, "not refined (refine=False)")
+    arcs = switching.detect(first)
+    if all(a is None for a in arcs):
+        return Outcome(first, None, "smooth controls", first, "no control on its bounds: nothing to refine")
+    structure = switching.describe(arcs)
+    n = intervals if isinstance(intervals, int) else max(intervals)
+    split, durations, meshes = switching.split(problem, arcs, n)
+    second = solve_ocp(split, method, meshes, warm=first, durations=durations)
+    if isinstance(second, Failure):
+        return Outcome(first, None, structure, first,
+                       f"the refinement with switching times free failed ({second.ipopt_status}); "
+                       "the answer is the unrefined mesh solution")
+    second = replace(second, tolerance=tolerance)
+    return Outcome(second, None, structure, first,
+                   f"refined: {len(second.phases)} arcs with free switching times")
+
+
+def switching_functions(solution: Solution, t_per_phase):
+    """∂H/∂u (H = L + λ·f) per control, at the sampled times of each phase."""
+    import casadi as ca
+
+    out = {}
+    for phase, ph, t in zip(solution.problem.phases, solution.phases, t_per_phase, strict=True):
+        if not ph.controls:
+            continue
+        x = ca.SX.sym("x", len(ph.states))
+        u = ca.SX.sym("u", len(ph.controls))
+        lam = ca.SX.sym("lam", len(ph.states))
+        tt = ca.SX.sym("t")
+        xd = {n: x[i] for i, n in enumerate(ph.states)}
+        ud = {n: u[i] for i, n in enumerate(ph.controls)}
+        f = phase.dynamics(xd, ud, dict(solution.parameters), tt)
+        H = ca.dot(lam, ca.vertcat(*[f[n] for n in ph.states]))
+        if phase.lagrange is not None:
+            H = H + phase.lagrange(xd, ud, dict(solution.parameters), tt)
+        sigma = ca.Function("sigma", [x, u, lam, tt], [ca.gradient(H, u)])
+        X, U, L = ph.state(t), ph.control(t), ph.costate(t)
+        vals = np.array(sigma.map(len(t))(X.T, U.T, L.T, np.asarray(t)[None, :])).T
+        for i, c in enumerate(ph.controls):
+            out.setdefault(c, []).append((t, vals[:, i]))
+    return out
+
+
+def trajectory(solution: Solution, per_phase: int = 200, events=None) -> Trajectory:
+    ts, xs, us, ls = solution.sample(per_phase)
+    sw = switching_functions(solution, ts)
+    names_x = list(dict.fromkeys(n for d in xs for n in d))
+    names_u = list(dict.fromkeys(n for d in us for n in d))
+
+    def join(parts, name):
+        return np.concatenate([p[name] if name in p else np.full(len(t), np.nan)
+                               for p, t in zip(parts, ts, strict=True)])
+
+    switching_out = {}
+    for c, pieces in sw.items():
+        vals = []
+        for t in ts:
+            match = [v for tt, v in pieces if tt is t]
+            vals.append(match[0] if match else np.full(len(t), np.nan))
+        switching_out[c] = np.concatenate(vals)
+    return Trajectory(
+        np.concatenate(ts),
+        {n: join(xs, n) for n in names_x},
+        {n: join(us, n) for n in names_u},
+        dict(events or {}),
+        {n: join(ls, n) for n in names_x},
+        switching_out,
+    )
+
+
+def failure_result(kind: str, method: str, failure: Failure, quantities=None) -> Result:
+    advice = _FAILURE_ADVICE.get(failure.ipopt_status, "see IPOPT's status")
+    status = Status.INFEASIBLE if failure.ipopt_status == "Infeasible_Problem_Detected" else Status.SOLVER_FAILED
+    message = (
+        f"IPOPT stopped with {failure.ipopt_status} after {failure.iterations} iterations: "
+        f"{advice}. The constraint that could not be met: {failure.violated} "
+        f"(violated by {failure.violation:.3g})"
+    )
+    return Result(kind, method, status, message, dict(quantities or {}),
+                  stats={"iterations": failure.iterations, "seconds": failure.seconds})
+
+
+def events_of(outcome: Outcome) -> dict:
+    if outcome.solution is None or len(outcome.solution.phases) < 2:
+        return {}
+    return {f"end of {ph.name}": ph.end for ph in outcome.solution.phases[:-1]}
+
+
+def solve(problem, method: str = "hermite-simpson", **options) -> Result:
+    """Solve a general `OptimalControlProblem`; quantities ``objective``, ``final_time``."""
+    unknown = set(options) - set(OPTIONS)
+    if unknown:
+        raise TypeError(f"unknown option(s) {sorted(unknown)}; collocation takes {list(OPTIONS)}")
+    out = solve_problem(problem, method, **options)
+    if out.failure is not None:
+        return failure_result(problem.kind, method, out.failure)
+    sol = out.solution
+    quantities = {"objective": sol.objective, "final_time": sol.final_time}
+    message = f"IPOPT: {sol.ipopt_status} in {sol.iterations} iterations"
+    if out.structure:
+        message += f"; structure {out.structure}"
+    if out.note:
+        message += f"; {out.note}"
+    stats = dict(sol.stats)
+    if out.first is not None and out.first is not sol:
+        stats["first_solve_iterations"] = out.first.iterations
+    return Result(problem.kind, method, Status.UNVERIFIED, message, quantities,
+                  trajectory=trajectory(sol, events=events_of(out)), stats=stats, solution=sol)
+
+
+__all__ = ["METHODS", "OPTIONS", "Outcome", "solve", "solve_problem"]

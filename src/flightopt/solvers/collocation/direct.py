@@ -1,0 +1,101 @@
+"""One direct-collocation solve: transcribe, guess, run IPOPT, read the answer back."""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from ...problems.ocp import OptimalControlProblem
+from . import guess as guesses
+from .nlp import Transcribed, transcribed
+from .solution import PhaseSolution, Solution
+
+CONVERGED = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
+
+
+@dataclass(frozen=True)
+class Failure:
+    """IPOPT did not converge: its status, iterations and the worst-violated constraint."""
+
+    ipopt_status: str
+    iterations: int
+    violated: str
+    violation: float
+    seconds: float
+
+
+def _worst_violation(tr: Transcribed, g: np.ndarray) -> tuple[str, float]:
+    excess = np.maximum(tr.lbg - g, 0) + np.maximum(g - tr.ubg, 0)
+    if excess.size == 0 or not np.any(np.isfinite(excess)):
+        return "no constraint (the iterates left the finite range)", math.inf
+    row = int(np.nanargmax(excess))
+    what = tr.describe_constraint(row)
+    for lay in tr.layouts:
+        rows = lay.defect_rows
+        if rows.start <= row < rows.stop:
+            local = row - rows.start
+            defect, state = divmod(local, lay.nx)
+            n_def = lay.scheme.A.shape[0]
+            tau = lay.scheme.costate_tau[defect % len(lay.scheme.costate_tau)] if n_def else 0.0
+            what += f", state {lay.states[state]} near τ = {tau:.3f} of the phase"
+    return what, float(excess[row])
+
+
+def solve_ocp(
+    problem: OptimalControlProblem,
+    method: str = "hermite-simpson",
+    intervals=50,
+    warm: Solution | None = None,
+    durations=None,
+) -> Solution | Failure:
+    """Solve `problem` once on a uniform mesh of `intervals` per phase."""
+    if isinstance(intervals, int):
+        intervals = [intervals] * len(problem.phases)
+    started = time.perf_counter()
+    tr = transcribed(problem, method, intervals)
+    x0 = guesses.initial_vector(tr, guesses.Warm(warm) if warm is not None else None, durations)
+    scale = problem.objective_scale
+    if scale is None:
+        j0 = float(tr.cost(x0))
+        scale = abs(j0) if math.isfinite(j0) and abs(j0) > 1e-8 else 1.0
+    sol = tr.solver(x0=x0, lbx=tr.lbx, ubx=tr.ubx, lbg=tr.lbg, ubg=tr.ubg, p=scale)
+    st = tr.solver.stats()
+    status = st.get("return_status", "unknown")
+    iterations = int(st.get("iter_count", -1))
+    seconds = time.perf_counter() - started
+    x = np.asarray(sol["x"]).ravel()
+    if status not in CONVERGED:
+        what, amount = _worst_violation(tr, np.asarray(sol["g"]).ravel())
+        return Failure(status, iterations, what, amount, seconds)
+    lam = np.asarray(sol["lam_g"]).ravel() * scale
+    phases, t0 = [], problem.start_time
+    for lay in tr.layouts:
+        sch = lay.scheme
+        D = float(x[lay.offset] * lay.duration_scale)
+        X = x[lay.x_slice].reshape(lay.n_points, lay.nx) * lay.state_scale
+        U = (x[lay.u_slice].reshape(lay.n_controls, lay.nu) * lay.control_scale
+             if lay.nu else np.zeros((lay.n_controls, 0)))
+        nu_ = lam[lay.defect_rows].reshape(-1, lay.nx)[sch.costate_rows]
+        lam_x = -nu_ / lay.state_scale / sch.costate_weight[:, None]
+        if problem.maximize:
+            lam_x = lam_x  # the costates of the minimised cost −J (documented)
+        phases.append(PhaseSolution(
+            lay.phase.name, t0, D, lay.states, lay.controls, sch, X, U,
+            t0 + D * sch.costate_tau, lam_x,
+        ))
+        t0 += D
+    params = {n: float(v) for n, v in zip(
+        tr.parameters, x[len(x) - len(tr.parameters):] * tr.parameter_scale, strict=True)}
+    cost = float(tr.cost(x))
+    objective = -cost if problem.maximize else cost
+    stats = {
+        "iterations": iterations,
+        "seconds": seconds,
+        "build_seconds": tr.build_seconds,
+        "variables": tr.n_variables,
+        "constraints": len(tr.lbg),
+    }
+    return Solution(problem, tuple(phases), params, objective, status, iterations, stats)

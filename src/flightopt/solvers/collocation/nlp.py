@@ -1,0 +1,357 @@
+"""Build the NLP of a transcribed optimal-control problem with CasADi SX and `nlpsol`.
+
+The decision vector holds, phase by phase, the scaled duration, states and controls,
+then the scaled free parameters. Every variable is divided by a scale taken from the
+user's reference value (`Phase.scale`) or else from its bounds, and every defect row by
+its state's scale, so that IPOPT sees numbers of order one. The cost is divided by an
+NLP parameter (the objective scale), which lets one built solver serve every guess:
+building is the expensive part, and it is cached per (problem, transcription, mesh).
+"""
+
+from __future__ import annotations
+
+import math
+from collections import OrderedDict
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ...errors import InvalidInputError
+from ...problems.ocp import OptimalControlProblem, Phase
+from . import transcription
+
+IPOPT_OPTIONS = {
+    "ipopt.print_level": 0,
+    "ipopt.sb": "yes",
+    "print_time": False,
+    "ipopt.tol": 1e-10,
+    "ipopt.acceptable_tol": 1e-7,
+    "ipopt.acceptable_iter": 5,
+    "ipopt.max_iter": 1000,
+    "ipopt.mu_strategy": "adaptive",
+}
+
+
+def _casadi():
+    import casadi
+
+    return casadi
+
+
+def _scale_of(phase: Phase, name: str) -> float:
+    if name in phase.scale:
+        return float(phase.scale[name])
+    candidates = list(phase.bounds(name))
+    if name in phase.states:
+        for end in ("initial", "final"):
+            candidates += list(phase.end_bounds(end, name))
+    finite = [abs(c) for c in candidates if math.isfinite(c) and c != 0]
+    return max(finite) if finite else 1.0
+
+
+def _duration_scale(phase: Phase) -> float:
+    if "duration" in phase.scale:
+        return float(phase.scale["duration"])
+    if "duration" in phase.guess:
+        return abs(float(phase.guess["duration"])) or 1.0
+    lo, hi = phase.duration_bounds
+    if math.isfinite(hi) and hi > 0:
+        return hi
+    return lo if lo > 0 else 1.0
+
+
+def _sparse_dm(matrix):
+    ca = _casadi()
+    coo = matrix.tocoo()
+    sp = ca.Sparsity.triplet(coo.shape[0], coo.shape[1], coo.row.tolist(), coo.col.tolist())
+    return ca.DM(sp, coo.data.tolist())
+
+
+def _as_vector(out, names: tuple[str, ...], what: str, phase: str):
+    ca = _casadi()
+    if not isinstance(out, dict):
+        raise InvalidInputError(f"phase '{phase}'.{what}", "must return a dict {state: derivative}")
+    missing = [n for n in names if n not in out]
+    extra = [n for n in out if n not in names]
+    if missing or extra:
+        raise InvalidInputError(
+            f"phase '{phase}'.{what}",
+            f"must give one derivative per state {list(names)}"
+            + (f"; missing {missing}" if missing else "")
+            + (f"; unknown {extra}" if extra else ""),
+        )
+    return ca.vertcat(*[out[n] for n in names])
+
+
+@dataclass
+class PhaseLayout:
+    """Where a phase's variables sit in the decision vector, and their scales."""
+
+    phase: Phase
+    scheme: transcription.Scheme
+    states: tuple[str, ...]
+    controls: tuple[str, ...]
+    state_scale: np.ndarray
+    control_scale: np.ndarray
+    duration_scale: float
+    offset: int
+    defect_rows: slice = field(default_factory=lambda: slice(0, 0))
+
+    @property
+    def nx(self) -> int:
+        return len(self.states)
+
+    @property
+    def nu(self) -> int:
+        return len(self.controls)
+
+    @property
+    def n_points(self) -> int:
+        return len(self.scheme.tau)
+
+    @property
+    def n_controls(self) -> int:
+        return len(self.scheme.evaluation)
+
+    @property
+    def x_slice(self) -> slice:
+        return slice(self.offset + 1, self.offset + 1 + self.nx * self.n_points)
+
+    @property
+    def u_slice(self) -> slice:
+        start = self.x_slice.stop
+        return slice(start, start + self.nu * self.n_controls)
+
+    @property
+    def size(self) -> int:
+        return 1 + self.nx * self.n_points + self.nu * self.n_controls
+
+    def functions(self, parameters: tuple[str, ...]):
+        """CasADi functions f(x, u, p, t), L(...), path(...) of this phase."""
+        ca = _casadi()
+        ph = self.phase
+        x = ca.SX.sym("x", self.nx)
+        u = ca.SX.sym("u", self.nu)
+        p = ca.SX.sym("p", len(parameters))
+        t = ca.SX.sym("t")
+        xd = {n: x[i] for i, n in enumerate(self.states)}
+        ud = {n: u[i] for i, n in enumerate(self.controls)}
+        pd = {n: p[i] for i, n in enumerate(parameters)}
+        f = _as_vector(ph.dynamics(xd, ud, pd, t), self.states, "dynamics", ph.name)
+        lag = ph.lagrange(xd, ud, pd, t) if ph.lagrange is not None else 0
+        path = ca.vertcat(*[c.expression(xd, ud, pd, t) for c in ph.path]) if ph.path else ca.SX(0, 1)
+        args = [x, u, p, t]
+        return (
+            ca.Function("f", args, [f]),
+            ca.Function("L", args, [ca.SX(lag)]),
+            ca.Function("g", args, [path]),
+        )
+
+
+class Ends:
+    """The boundary values a Mayer cost may use (symbols at build time, numbers after)."""
+
+    def __init__(self, problem, initial, final, t0, durations, parameters):
+        self._problem = problem
+        self._initial, self._final = initial, final
+        self._t0, self._durations, self._parameters = t0, durations, parameters
+
+    def initial(self, name: str, phase: int | str = 0):
+        return self._initial[self._problem.phase_index(phase, "initial")][name]
+
+    def final(self, name: str, phase: int | str = -1):
+        return self._final[self._problem.phase_index(phase)][name]
+
+    def duration(self, phase: int | str = -1):
+        """The phase's duration (for a phase split into arcs: the sum of the arcs)."""
+        first = self._problem.phase_index(phase, "initial")
+        last = self._problem.phase_index(phase, "final")
+        return sum(self._durations[first : last + 1])
+
+    @property
+    def final_time(self):
+        return self._t0 + sum(self._durations)
+
+    def parameter(self, name: str):
+        return self._parameters[name]
+
+
+@dataclass
+class Transcribed:
+    problem: OptimalControlProblem
+    method: str
+    layouts: list[PhaseLayout]
+    parameters: tuple[str, ...]
+    parameter_scale: np.ndarray
+    solver: object
+    lbx: np.ndarray
+    ubx: np.ndarray
+    lbg: np.ndarray
+    ubg: np.ndarray
+    blocks: list[tuple[int, int, str]]
+    """(first row, number of rows, description) of each group of constraints."""
+    functions: list[tuple]
+    build_seconds: float = 0.0
+
+    @property
+    def n_variables(self) -> int:
+        return len(self.lbx)
+
+    def describe_constraint(self, row: int) -> str:
+        for start, count, what in self.blocks:
+            if start <= row < start + count:
+                return what
+        return f"constraint {row}"
+
+
+def _bounds_vector(layout: PhaseLayout, parameters_bounds):
+    ph, sch = layout.phase, layout.scheme
+    lo = np.empty(layout.size)
+    hi = np.empty(layout.size)
+    dlo, dhi = ph.duration_bounds
+    lo[0], hi[0] = dlo / layout.duration_scale, dhi / layout.duration_scale
+    xl = np.empty((layout.n_points, layout.nx))
+    xh = np.empty_like(xl)
+    for i, name in enumerate(layout.states):
+        xl[:, i], xh[:, i] = ph.bounds(name)
+        xl[0, i], xh[0, i] = ph.end_bounds("initial", name)
+        xl[-1, i], xh[-1, i] = ph.end_bounds("final", name)
+    xl /= layout.state_scale
+    xh /= layout.state_scale
+    x0 = layout.x_slice.start - layout.offset
+    lo[x0 : x0 + xl.size], hi[x0 : x0 + xh.size] = xl.ravel(), xh.ravel()
+    ul = np.empty((layout.n_controls, layout.nu))
+    uh = np.empty_like(ul)
+    for i, name in enumerate(layout.controls):
+        ul[:, i], uh[:, i] = ph.bounds(name)
+    u0 = x0 + xl.size
+    lo[u0:], hi[u0:] = (ul / layout.control_scale).ravel(), (uh / layout.control_scale).ravel()
+    return lo, hi
+
+
+def build(problem: OptimalControlProblem, method: str, intervals) -> Transcribed:
+    """Transcribe `problem` with `method` on `intervals` (one count per phase)."""
+    import time
+
+    ca = _casadi()
+    started = time.perf_counter()
+    parameters = tuple(problem.parameters)
+    layouts, offset = [], 0
+    for ph, n in zip(problem.phases, intervals, strict=True):
+        sch = transcription.build(method, n)
+        lay = PhaseLayout(
+            ph, sch, tuple(ph.states), tuple(ph.controls),
+            np.array([_scale_of(ph, s) for s in ph.states]),
+            np.array([_scale_of(ph, c) for c in ph.controls]) if ph.controls else np.zeros(0),
+            _duration_scale(ph), offset,
+        )
+        layouts.append(lay)
+        offset += lay.size
+    pscale = np.array(
+        [max((abs(b) for b in problem.parameters[n] if math.isfinite(b) and b), default=1.0)
+         for n in parameters]
+    )
+    n_total = offset + len(parameters)
+    w = ca.SX.sym("w", n_total)
+    obj_scale = ca.SX.sym("objective_scale")
+    P = w[offset:] * ca.DM(pscale) if parameters else ca.SX(0, 1)
+    pdict = {n: P[i] for i, n in enumerate(parameters)}
+
+    g, lbg, ubg, blocks = [], [], [], []
+    row = 0
+
+    def add(expr, lo, hi, what):
+        nonlocal row
+        n = expr.numel()
+        g.append(ca.vec(expr))
+        lbg.append(np.broadcast_to(lo, (n,)).astype(float))
+        ubg.append(np.broadcast_to(hi, (n,)).astype(float))
+        blocks.append((row, n, what))
+        row += n
+
+    t0 = ca.SX(problem.start_time)
+    durations, initial, final, cost, functions = [], [], [], 0, []
+    for k, lay in enumerate(layouts):
+        ph, sch = lay.phase, lay.scheme
+        D = w[lay.offset] * lay.duration_scale
+        X = ca.reshape(w[lay.x_slice], lay.nx, lay.n_points) * ca.repmat(
+            ca.DM(lay.state_scale), 1, lay.n_points
+        )
+        if lay.nu:
+            U = ca.reshape(w[lay.u_slice], lay.nu, lay.n_controls) * ca.repmat(
+                ca.DM(lay.control_scale), 1, lay.n_controls
+            )
+        else:
+            U = ca.SX(0, lay.n_controls)
+        f, L, path = lay.functions(parameters)
+        functions.append((f, L, path))
+        ne = lay.n_controls
+        T = t0 + D * ca.DM(sch.control_tau).T
+        Xe = X[:, sch.evaluation.tolist()]
+        Pe = ca.repmat(P, 1, ne)
+        F = f.map(ne)(Xe, U, Pe, T)
+        defects = ca.mtimes(X, _sparse_dm(sch.A.T)) - D * ca.mtimes(F, _sparse_dm(sch.B.T))
+        defects = defects / ca.repmat(ca.DM(lay.state_scale), 1, defects.shape[1])
+        lay.defect_rows = slice(row, row + defects.numel())
+        add(defects, 0.0, 0.0, f"the dynamics of phase '{ph.name}' (collocation defects)")
+        if ph.path:
+            vals = path.map(ne)(Xe, U, Pe, T)
+            for i, c in enumerate(ph.path):
+                add(vals[i, :], c.lower, c.upper, f"path constraint '{c.name}' of phase '{ph.name}'")
+        if ph.lagrange is not None:
+            cost = cost + D * ca.mtimes(L.map(ne)(Xe, U, Pe, T), ca.DM(sch.weights))
+        initial.append({n: X[i, 0] for i, n in enumerate(lay.states)})
+        final.append({n: X[i, -1] for i, n in enumerate(lay.states)})
+        durations.append(D)
+        if k > 0:
+            prev = layouts[k - 1]
+            for i, n in enumerate(lay.states):
+                if n in prev.states:
+                    j = prev.states.index(n)
+                    add((final[k - 1][n] - X[i, 0]) / lay.state_scale[i], 0.0, 0.0,
+                        f"continuity of {n} from phase '{prev.phase.name}' to '{ph.name}'")
+        t0 = t0 + D
+    ends = Ends(problem, initial, final, ca.SX(problem.start_time), durations, pdict)
+    for c in problem.boundary:
+        add(ca.vertcat(c.expression(ends)), c.lower, c.upper, f"boundary constraint '{c.name}'")
+    if problem.objective is not None:
+        cost = cost + problem.objective(ends)
+    if problem.maximize:
+        cost = -cost
+    nlp = {"x": w, "f": cost / obj_scale, "g": ca.vertcat(*g), "p": obj_scale}
+    solver = ca.nlpsol("flightopt", "ipopt", nlp, IPOPT_OPTIONS)
+    lbx, ubx = [], []
+    for lay in layouts:
+        lo, hi = _bounds_vector(lay, problem.parameters)
+        lbx.append(lo)
+        ubx.append(hi)
+    for n, s in zip(parameters, pscale, strict=True):
+        lo, hi = problem.parameters[n]
+        lbx.append(np.array([lo / s]))
+        ubx.append(np.array([hi / s]))
+    cost_fn = ca.Function("cost", [w], [cost])
+    out = Transcribed(
+        problem, method, layouts, parameters, pscale, solver,
+        np.concatenate(lbx), np.concatenate(ubx), np.concatenate(lbg), np.concatenate(ubg),
+        blocks, functions, time.perf_counter() - started,
+    )
+    out.cost = cost_fn
+    return out
+
+
+_CACHE: OrderedDict = OrderedDict()
+CACHE_SIZE = 16
+
+
+def transcribed(problem: OptimalControlProblem, method: str, intervals) -> Transcribed:
+    """`build`, cached: the same problem object on the same mesh reuses its solver."""
+    key = (id(problem), method, tuple(intervals))
+    hit = _CACHE.get(key)
+    if hit is not None and hit.problem is problem:
+        _CACHE.move_to_end(key)
+        return hit
+    out = build(problem, method, intervals)
+    _CACHE[key] = out
+    while len(_CACHE) > CACHE_SIZE:
+        _CACHE.popitem(last=False)
+    return out

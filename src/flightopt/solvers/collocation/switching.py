@@ -1,0 +1,196 @@
+"""Bang-bang and singular structure: detect it on a collocation answer, then make it exact.
+
+On a mesh a switch is smeared over an interval, and the control between two bounds is a
+mesh artefact. `detect` reads each bounded control at its collocation points as
+lower / upper / interior, absorbs short interior runs between two bangs into a switch,
+and calls a long interior run a singular (or smooth) arc. `split` turns the structure
+into a multi-phase problem, one phase per arc, the bang controls fixed at their bound and
+the switching times free, so that a second solve puts the switches where they belong.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from ...problems.ocp import Constraint, OptimalControlProblem
+from .solution import Solution
+
+AT_BOUND = 1e-3
+"""A control within this fraction of its range of a bound is on that bound."""
+SMEAR_POINTS = 3
+"""Interior runs of at most this many collocation points between two bangs are the
+smear of one switch (a switch inside an interval shows on up to 3 points of HS)."""
+
+LOWER, INTERIOR, UPPER = "lower", "interior", "upper"
+
+
+@dataclass(frozen=True)
+class Arc:
+    start: float
+    end: float
+    modes: dict
+    """Control name → LOWER, UPPER or INTERIOR on this arc."""
+
+
+def _runs(labels):
+    runs, start = [], 0
+    for i in range(1, len(labels) + 1):
+        if i == len(labels) or labels[i] != labels[start]:
+            runs.append([labels[start], start, i - 1])
+            start = i
+    return runs
+
+
+def _control_switches(t, u, lo, hi, t_start, t_end):
+    """[(mode, t_start, t_end)] arcs of one control over one phase, or None if it never
+    touches a bound (a smooth control: nothing to refine)."""
+    s = (u - lo) / (hi - lo)
+    labels = np.where(s < AT_BOUND, LOWER, np.where(s > 1 - AT_BOUND, UPPER, INTERIOR))
+    runs = _runs(list(labels))
+    if all(r[0] == INTERIOR for r in runs):
+        return None
+    # A lone bang point inside an interior arc is noise.
+    for r in runs:
+        if r[0] != INTERIOR and r[2] - r[1] < 1 and 0 < runs.index(r) < len(runs) - 1:
+            r[0] = INTERIOR
+    runs = _merge(runs)
+    arcs = []
+    for k, (mode, a, b) in enumerate(runs):
+        short = b - a + 1 <= SMEAR_POINTS
+        between_bangs = 0 < k < len(runs) - 1 and runs[k - 1][0] != INTERIOR != runs[k + 1][0]
+        if mode == INTERIOR and short and (between_bangs or k in (0, len(runs) - 1)):
+            continue  # the smear of a switch (or of a bang at the phase's end)
+        arcs.append((mode, a, b))
+    if not arcs:
+        return None
+    out = []
+    for k, (mode, a, b) in enumerate(arcs):
+        if k == 0:
+            start = t_start
+        else:
+            pb = arcs[k - 1][2]
+            start = _crossing(t, s, pb, a)
+        end = t_end if k == len(arcs) - 1 else None
+        out.append([mode, start, end])
+    for k in range(len(out) - 1):
+        out[k][2] = out[k + 1][1]
+    return [tuple(o) for o in out]
+
+
+def _merge(runs):
+    merged = []
+    for r in runs:
+        if merged and merged[-1][0] == r[0]:
+            merged[-1][2] = r[2]
+        else:
+            merged.append(list(r))
+    return merged
+
+
+def _crossing(t, s, i, j):
+    """The time between points i < j where s crosses halfway between its values there."""
+    if j <= i + 1:
+        return 0.5 * (t[i] + t[j])
+    level = 0.5 * (s[i] + s[j])
+    seg_t, seg_s = t[i : j + 1], s[i : j + 1]
+    for k in range(len(seg_s) - 1):
+        a, b = seg_s[k] - level, seg_s[k + 1] - level
+        if a == 0:
+            return seg_t[k]
+        if a * b < 0:
+            return seg_t[k] + (seg_t[k + 1] - seg_t[k]) * a / (a - b)
+    return 0.5 * (t[i] + t[j])
+
+
+def detect(solution: Solution):
+    """Per phase, the list of `Arc`s (None for a phase whose controls are all smooth)."""
+    out = []
+    for ph, phase in zip(solution.phases, solution.problem.phases, strict=True):
+        t = ph.t_control
+        per_control = {}
+        for i, name in enumerate(ph.controls):
+            lo, hi = phase.bounds(name)
+            if not (math.isfinite(lo) and math.isfinite(hi)) or hi <= lo:
+                continue
+            sw = _control_switches(t, ph.U[:, i], lo, hi, ph.start, ph.end)
+            if sw is not None:
+                per_control[name] = sw
+        if not per_control:
+            out.append(None)
+            continue
+        cuts = sorted({ph.start, ph.end} | {a[1] for sw in per_control.values() for a in sw})
+        cuts = [c for k, c in enumerate(cuts) if k == 0 or c - cuts[k - 1] > 1e-9 * max(ph.duration, 1e-300)]
+        arcs = []
+        for a, b in zip(cuts[:-1], cuts[1:], strict=True):
+            mid = 0.5 * (a + b)
+            modes = {}
+            for name in ph.controls:
+                sw = per_control.get(name)
+                modes[name] = INTERIOR if sw is None else next(
+                    (m for m, s0, s1 in sw if s0 <= mid <= s1), INTERIOR
+                )
+            arcs.append(Arc(a, b, modes))
+        out.append(arcs)
+    return out
+
+
+def describe(arcs) -> str:
+    """'u: lower → upper' for the whole problem."""
+    parts = []
+    for phase_arcs in arcs:
+        if not phase_arcs:
+            continue
+        names = phase_arcs[0].modes
+        for n in names:
+            seq = [a.modes[n] for a in phase_arcs]
+            seq = [m for k, m in enumerate(seq) if k == 0 or m != seq[k - 1]]
+            parts.append(f"{n}: {' → '.join(seq)}")
+    return "; ".join(parts)
+
+
+def split(problem: OptimalControlProblem, arcs, intervals: int):
+    """The problem with each structured phase split into its arcs.
+
+    Returns (problem, durations guess, intervals per phase).
+    """
+    phases, durations, meshes, groups, boundary = [], [], [], [], list(problem.boundary)
+    for phase, phase_arcs in zip(problem.phases, arcs, strict=True):
+        if not phase_arcs or len(phase_arcs) == 0:
+            groups.append((phase.name, len(phases), len(phases)))
+            phases.append(phase)
+            durations.append(None)
+            meshes.append(intervals)
+            continue
+        first = len(phases)
+        total = sum(a.end - a.start for a in phase_arcs)
+        lo, hi = phase.duration_bounds
+        for k, arc in enumerate(phase_arcs):
+            controls = {}
+            for name, b in phase.controls.items():
+                mode = arc.modes.get(name, INTERIOR)
+                blo, bhi = phase.bounds(name)
+                controls[name] = (blo, blo) if mode == LOWER else (bhi, bhi) if mode == UPPER else b
+            frac = (arc.end - arc.start) / total if total > 0 else 1 / len(phase_arcs)
+            sub = replace(
+                phase,
+                name=f"{phase.name}[{k + 1}]",
+                controls=controls,
+                duration=(0.0, hi),
+                initial=phase.initial if k == 0 else {},
+                final=phase.final if k == len(phase_arcs) - 1 else {},
+                guess={n: v for n, v in phase.guess.items() if n not in controls and n != "duration"},
+            )
+            phases.append(sub)
+            durations.append(arc.end - arc.start)
+            bang = all(arc.modes.get(n) != INTERIOR for n in phase.controls)
+            meshes.append(max(8 if bang else 10, round(intervals * frac)))
+        groups.append((phase.name, first, len(phases) - 1))
+        if lo > 0 or math.isfinite(hi):
+            name = phase.name
+            boundary.append(Constraint(
+                f"duration of {name}", lambda e, n=name: e.duration(n), lo, hi))
+    refined = replace(problem, phases=tuple(phases), boundary=tuple(boundary), groups=tuple(groups))
+    return refined, durations, meshes

@@ -1,0 +1,175 @@
+"""Independent re-simulation of a collocation answer.
+
+The claimed controls — the collocated values, interpolated as the transcription
+interpolates them and clipped into their bounds; on a refined bang arc the bound itself —
+are flown with `scipy.integrate.solve_ivp` (DOP853, tight tolerances) from the answer's
+initial state, phase after phase, the dynamics evaluated on plain floats (the NLP's CasADi
+graph is not used). On the flown trajectory the end conditions, state and path bounds and
+end-point constraints are recomputed, the cost is integrated again, and the collocated
+states are compared with the flown ones. Each error is held to `tolerance` times the scale
+of its quantity.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from ..result import Trajectory, Verification
+from ..solvers.collocation.nlp import Ends
+from ..solvers.collocation.solution import Solution
+
+TOLERANCE = 1e-6
+"""Default relative tolerance: what a refined Hermite–Simpson or Radau solve on a few
+dozen intervals per arc delivers (measured: 1e-9 to 1e-7 on the published problems)."""
+RTOL = 1e-11
+SAMPLES_PER_INTERVAL = 8
+
+
+def _num(value) -> float:
+    return float(value) if not hasattr(value, "full") else float(value.full().ravel()[0])
+
+
+def _rhs_factory(phase, ph_sol, params):
+    states, controls = ph_sol.states, ph_sol.controls
+    bounds = [phase.bounds(c) for c in controls]
+
+    if all(lo == hi for lo, hi in bounds):  # a refined bang arc: the bounds are the law
+        fixed = {c: lo for c, (lo, _) in zip(controls, bounds, strict=True)}
+        return _with(phase, states, params, lambda t: fixed), lambda t: fixed
+
+    def controls_at(t):
+        u = ph_sol.control(t)[0] if controls else []
+        return {c: min(max(float(u[i]), lo), hi) for i, (c, (lo, hi)) in enumerate(zip(controls, bounds, strict=True))}
+
+    return _with(phase, states, params, controls_at), controls_at
+
+
+def _with(phase, states, params, controls_at):
+    def rhs(t, y):
+        x = {n: y[i] for i, n in enumerate(states)}
+        u = controls_at(t)
+        f = phase.dynamics(x, u, params, t)
+        lag = phase.lagrange(x, u, params, t) if phase.lagrange is not None else 0.0
+        return [_num(f[n]) for n in states] + [_num(lag)]
+
+    return rhs
+
+
+def resimulate(solution: Solution):
+    """Fly the solution's controls; per phase (t, y (states + cost), controls_at,
+    y at the collocated state points)."""
+    problem = solution.problem
+    params = dict(solution.parameters)
+    flown, carry = [], {}
+    for phase, ph in zip(problem.phases, solution.phases, strict=True):
+        rhs, controls_at = _rhs_factory(phase, ph, params)
+        y0 = [carry.get(n, float(ph.X[0, i])) for i, n in enumerate(ph.states)] + [0.0]
+        n_eval = SAMPLES_PER_INTERVAL * ph.scheme.intervals + 1
+        t_eval = np.linspace(ph.start, ph.end, n_eval)
+        if ph.duration <= 0:
+            y = np.array(y0)[:, None].repeat(n_eval, axis=1)
+            at_points = np.array(y0)[:, None].repeat(len(ph.t), axis=1)
+        else:
+            scale = np.maximum(np.abs(ph.X).max(axis=0), 1e-300)
+            sol = solve_ivp(rhs, (ph.start, ph.end), y0, method="DOP853", dense_output=True,
+                            rtol=RTOL, atol=np.r_[RTOL * scale, 1e-14])
+            if not sol.success:
+                raise RuntimeError(f"solve_ivp failed in phase '{ph.name}': {sol.message}")
+            y = sol.sol(t_eval)
+            y[:, -1] = sol.y[:, -1]
+            at_points = sol.sol(ph.t)
+        flown.append((t_eval, y, controls_at, at_points))
+        carry = {n: float(y[i, -1]) for i, n in enumerate(ph.states)}
+    return flown
+
+
+def _outside(value, lo, hi) -> float:
+    return max(lo - value, value - hi, 0.0)
+
+
+def verify_solution(solution: Solution, tolerance: float = TOLERANCE) -> Verification:
+    problem = solution.problem
+    try:
+        flown = resimulate(solution)
+    except (RuntimeError, ValueError, ZeroDivisionError, OverflowError) as exc:
+        return Verification(False, {}, {}, f"the re-simulation could not fly the controls: {exc}")
+    errors, tols = {}, {}
+    scales = {}
+    for ph, (_, y, _, _) in zip(solution.phases, flown, strict=True):
+        for i, n in enumerate(ph.states):
+            s = max(np.abs(y[i]).max(), np.abs(ph.X[:, i]).max())
+            scales[n] = max(scales.get(n, 0.0), s if s > 0 else 1.0)
+
+    def record(key, err, scale):
+        errors[key] = float(err)
+        tols[key] = tolerance * scale
+
+    cost = 0.0
+    initial, final = [], []
+    for phase, ph, (t, y, controls_at, at_points) in zip(problem.phases, solution.phases, flown, strict=True):
+        cost += y[-1, -1]
+        initial.append({n: y[i, 0] for i, n in enumerate(ph.states)})
+        final.append({n: y[i, -1] for i, n in enumerate(ph.states)})
+        for end, col in (("initial", 0), ("final", -1)):
+            for n in getattr(phase, end):
+                lo, hi = phase.end_bounds(end, n)
+                key = f"{end} {n} ({ph.name})"
+                record(key, _outside(y[ph.states.index(n), col], lo, hi), scales[n])
+        worst_bound = 0.0
+        for i, n in enumerate(ph.states):
+            lo, hi = phase.bounds(n)
+            worst_bound = max(worst_bound, max(np.max(lo - y[i]), np.max(y[i] - hi), 0.0) / scales[n])
+        record(f"state bounds ({ph.name})", worst_bound, 1.0)
+        ys = at_points[: len(ph.states)].T
+        deviation = float(np.max(np.abs(ys - ph.X) / np.array([scales[n] for n in ph.states])))
+        record(f"collocated vs flown states ({ph.name})", deviation, 1.0)
+        if phase.path:
+            worst = 0.0
+            for k in range(len(t)):
+                x = {n: y[i, k] for i, n in enumerate(ph.states)}
+                u = controls_at(t[k])
+                for c in phase.path:
+                    v = _num(c.expression(x, u, dict(solution.parameters), t[k]))
+                    size = max(abs(c.lower) if math.isfinite(c.lower) else 0,
+                               abs(c.upper) if math.isfinite(c.upper) else 0, 1.0)
+                    worst = max(worst, _outside(v, c.lower, c.upper) / size)
+            record(f"path constraints ({ph.name})", worst, 1.0)
+    ends = Ends(problem, initial, final, problem.start_time,
+                [ph.duration for ph in solution.phases], dict(solution.parameters))
+    for c in problem.boundary:
+        v = _num(c.expression(ends))
+        size = max(abs(c.lower) if math.isfinite(c.lower) else 0,
+                   abs(c.upper) if math.isfinite(c.upper) else 0, 1.0)
+        record(f"boundary constraint '{c.name}'", _outside(v, c.lower, c.upper), size)
+    if problem.objective is not None:
+        cost += _num(problem.objective(ends))
+    record("objective", abs(cost - solution.objective), max(abs(solution.objective), 1e-9))
+    failed = [k for k in errors if not errors[k] <= tols[k]]
+    worst = max(errors, key=lambda k: errors[k] / tols[k] if tols[k] > 0 else math.inf)
+    if failed:
+        message = (
+            "the re-simulated controls miss: "
+            + "; ".join(f"{k} off by {errors[k]:.3g} (tolerance {tols[k]:.3g})" for k in failed)
+            + ". Use more intervals, or let the switching structure be refined (refine=True)"
+        )
+    else:
+        message = (
+            f"re-simulation (solve_ivp DOP853, rtol {RTOL:g}) meets every condition within "
+            f"{tolerance:g} of its scale (closest: {worst}, {errors[worst]:.2g})"
+        )
+    ts, xs, us, _ = [], {}, {}, None
+    for ph, (t, y, controls_at, _) in zip(solution.phases, flown, strict=True):
+        ts.append(t)
+        for i, n in enumerate(ph.states):
+            xs.setdefault(n, []).append(y[i])
+        for c in ph.controls:
+            us.setdefault(c, []).append(np.array([controls_at(tk)[c] for tk in t]))
+    traj = Trajectory(
+        np.concatenate(ts),
+        {n: np.concatenate(v) for n, v in xs.items() if len(v) == len(ts)},
+        {n: np.concatenate(v) for n, v in us.items() if len(v) == len(ts)},
+    )
+    return Verification(not failed, errors, tols, message, "solve_ivp (DOP853)", traj)
