@@ -18,7 +18,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from flightopt import FlightoptError, Result, Status, solve
-from flightopt.io.scenario import SOFT_LANDING_SCHEMA, Scenario, loads
+from flightopt.io.scenario import Scenario, loads
+from flightopt.io.scenario_landing import SCHEMA as SOFT_LANDING_SCHEMA
 
 EXAMPLE_TEXTS = [
     p.read_text(encoding="utf-8")

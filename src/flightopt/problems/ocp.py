@@ -40,7 +40,9 @@ def _bounds(key: str, value) -> Bounds:
         try:
             lo, hi = (float(v) for v in value)
         except (TypeError, ValueError):
-            raise InvalidInputError(key, "must be a number or a (lower, upper) pair", value) from None
+            raise InvalidInputError(
+                key, "must be a number or a (lower, upper) pair", value
+            ) from None
     if math.isnan(lo) or math.isnan(hi):
         raise InvalidInputError(key, "bounds must not be NaN", value)
     if lo > hi:
@@ -85,6 +87,12 @@ class Phase:
     path: tuple[Constraint, ...] = ()
     scale: Mapping[str, float] = field(default_factory=dict)
     guess: Mapping[str, object] = field(default_factory=dict)
+    smoothing: float = 0.0
+    """Weight of a regularising penalty Σ (ΔU)² on the scaled controls between
+    neighbouring collocation points, added to the NLP's scaled cost but not to the
+    reported objective. Zero by default; the structure refinement sets it on singular
+    arcs, where the cost does not determine the control between mesh points and
+    collocation would otherwise let it ring between its bounds."""
 
     def validate(self) -> None:
         where = f"phase '{self.name}'"
@@ -102,7 +110,8 @@ class Phase:
             for name, b in getattr(self, end).items():
                 if name not in self.states:
                     raise InvalidInputError(
-                        f"{where}.{end}.{name}", f"is not a state of this phase ({', '.join(self.states)})"
+                        f"{where}.{end}.{name}",
+                        f"is not a state of this phase ({', '.join(self.states)})",
                     )
                 lo, hi = _bounds(f"{where}.{end}.{name}", b)
                 plo, phi = _bounds(f"{where}.states.{name}", self.states[name])

@@ -42,7 +42,10 @@ def _rhs_factory(phase, ph_sol, params):
 
     def controls_at(t):
         u = ph_sol.control(t)[0] if controls else []
-        return {c: min(max(float(u[i]), lo), hi) for i, (c, (lo, hi)) in enumerate(zip(controls, bounds, strict=True))}
+        return {
+            c: min(max(float(u[i]), lo), hi)
+            for i, (c, (lo, hi)) in enumerate(zip(controls, bounds, strict=True))
+        }
 
     return _with(phase, states, params, controls_at), controls_at
 
@@ -74,8 +77,15 @@ def resimulate(solution: Solution):
             at_points = np.array(y0)[:, None].repeat(len(ph.t), axis=1)
         else:
             scale = np.maximum(np.abs(ph.X).max(axis=0), 1e-300)
-            sol = solve_ivp(rhs, (ph.start, ph.end), y0, method="DOP853", dense_output=True,
-                            rtol=RTOL, atol=np.r_[RTOL * scale, 1e-14])
+            sol = solve_ivp(
+                rhs,
+                (ph.start, ph.end),
+                y0,
+                method="DOP853",
+                dense_output=True,
+                rtol=RTOL,
+                atol=np.r_[RTOL * scale, 1e-14],
+            )
             if not sol.success:
                 raise RuntimeError(f"solve_ivp failed in phase '{ph.name}': {sol.message}")
             y = sol.sol(t_eval)
@@ -109,7 +119,9 @@ def verify_solution(solution: Solution, tolerance: float = TOLERANCE) -> Verific
 
     cost = 0.0
     initial, final = [], []
-    for phase, ph, (t, y, controls_at, at_points) in zip(problem.phases, solution.phases, flown, strict=True):
+    for phase, ph, (t, y, controls_at, at_points) in zip(
+        problem.phases, solution.phases, flown, strict=True
+    ):
         cost += y[-1, -1]
         initial.append({n: y[i, 0] for i, n in enumerate(ph.states)})
         final.append({n: y[i, -1] for i, n in enumerate(ph.states)})
@@ -121,7 +133,9 @@ def verify_solution(solution: Solution, tolerance: float = TOLERANCE) -> Verific
         worst_bound = 0.0
         for i, n in enumerate(ph.states):
             lo, hi = phase.bounds(n)
-            worst_bound = max(worst_bound, max(np.max(lo - y[i]), np.max(y[i] - hi), 0.0) / scales[n])
+            worst_bound = max(
+                worst_bound, max(np.max(lo - y[i]), np.max(y[i] - hi), 0.0) / scales[n]
+            )
         record(f"state bounds ({ph.name})", worst_bound, 1.0)
         ys = at_points[: len(ph.states)].T
         deviation = float(np.max(np.abs(ys - ph.X) / np.array([scales[n] for n in ph.states])))
@@ -133,16 +147,28 @@ def verify_solution(solution: Solution, tolerance: float = TOLERANCE) -> Verific
                 u = controls_at(t[k])
                 for c in phase.path:
                     v = _num(c.expression(x, u, dict(solution.parameters), t[k]))
-                    size = max(abs(c.lower) if math.isfinite(c.lower) else 0,
-                               abs(c.upper) if math.isfinite(c.upper) else 0, 1.0)
+                    size = max(
+                        abs(c.lower) if math.isfinite(c.lower) else 0,
+                        abs(c.upper) if math.isfinite(c.upper) else 0,
+                        1.0,
+                    )
                     worst = max(worst, _outside(v, c.lower, c.upper) / size)
             record(f"path constraints ({ph.name})", worst, 1.0)
-    ends = Ends(problem, initial, final, problem.start_time,
-                [ph.duration for ph in solution.phases], dict(solution.parameters))
+    ends = Ends(
+        problem,
+        initial,
+        final,
+        problem.start_time,
+        [ph.duration for ph in solution.phases],
+        dict(solution.parameters),
+    )
     for c in problem.boundary:
         v = _num(c.expression(ends))
-        size = max(abs(c.lower) if math.isfinite(c.lower) else 0,
-                   abs(c.upper) if math.isfinite(c.upper) else 0, 1.0)
+        size = max(
+            abs(c.lower) if math.isfinite(c.lower) else 0,
+            abs(c.upper) if math.isfinite(c.upper) else 0,
+            1.0,
+        )
         record(f"boundary constraint '{c.name}'", _outside(v, c.lower, c.upper), size)
     if problem.objective is not None:
         cost += _num(problem.objective(ends))
@@ -158,7 +184,7 @@ def verify_solution(solution: Solution, tolerance: float = TOLERANCE) -> Verific
     else:
         message = (
             f"re-simulation (solve_ivp DOP853, rtol {RTOL:g}) meets every condition within "
-            f"{tolerance:g} of its scale (closest: {worst}, {errors[worst]:.2g})"
+            f"{tolerance:g} of its scale (nearest its tolerance: {worst}, {errors[worst]:.2g})"
         )
     ts, xs, us, _ = [], {}, {}, None
     for ph, (t, y, controls_at, _) in zip(solution.phases, flown, strict=True):

@@ -25,6 +25,10 @@ from .solution import Solution
 from .transcription import METHODS
 
 DEFAULT_INTERVALS = 50
+DETECTION_SMOOTHING = 1e-6
+"""Control smoothing of the first solve when the structure will be refined: it keeps a
+singular arc from ringing between the bounds (which would read as a chattering
+bang-bang) and moves a true switch by far less than the refinement corrects."""
 OPTIONS = ("intervals", "refine", "guess", "tolerance")
 
 _FAILURE_ADVICE = {
@@ -68,12 +72,19 @@ def _as_solution(guess):
     raise TypeError("guess must be an earlier collocation Result or Solution")
 
 
-def solve_problem(problem, method="hermite-simpson", intervals=DEFAULT_INTERVALS,
-                  refine=True, guess=None, tolerance=1e-6) -> Outcome:
+def solve_problem(
+    problem,
+    method="hermite-simpson",
+    intervals=DEFAULT_INTERVALS,
+    refine=True,
+    guess=None,
+    tolerance=1e-6,
+) -> Outcome:
     if method not in METHODS:
         raise ValueError(f"unknown transcription {method!r}; choose one of {', '.join(METHODS)}")
     # A warm start is interpolated in time, so it may come from a different phase split.
-    first = solve_ocp(problem, method, intervals, warm=_as_solution(guess))
+    first = solve_ocp(problem, method, intervals, warm=_as_solution(guess),
+                      smoothing=DETECTION_SMOOTHING if refine else 0.0)
     if isinstance(first, Failure):
         return Outcome(None, first, "", None, "")
     first = replace(first, tolerance=tolerance)
@@ -81,18 +92,30 @@ def solve_problem(problem, method="hermite-simpson", intervals=DEFAULT_INTERVALS
         return Outcome(first, None, "", first, "not refined (refine=False)")
     arcs = switching.detect(first)
     if all(a is None for a in arcs):
-        return Outcome(first, None, "smooth controls", first, "no control on its bounds: nothing to refine")
+        return Outcome(
+            first, None, "smooth controls", first, "no control on its bounds: nothing to refine"
+        )
     structure = switching.describe(arcs)
     n = intervals if isinstance(intervals, int) else max(intervals)
     split, durations, meshes = switching.split(problem, arcs, n)
     second = solve_ocp(split, method, meshes, warm=first, durations=durations)
     if isinstance(second, Failure):
-        return Outcome(first, None, structure, first,
-                       f"the refinement with switching times free failed ({second.ipopt_status}); "
-                       "the answer is the unrefined mesh solution")
+        return Outcome(
+            first,
+            None,
+            structure,
+            first,
+            f"the refinement with switching times free failed ({second.ipopt_status}); "
+            "the answer is the unrefined mesh solution",
+        )
     second = replace(second, tolerance=tolerance)
-    return Outcome(second, None, structure, first,
-                   f"refined: {len(second.phases)} arcs with free switching times")
+    return Outcome(
+        second,
+        None,
+        structure,
+        first,
+        f"refined: {len(second.phases)} arcs with free switching times",
+    )
 
 
 def switching_functions(solution: Solution, t_per_phase):
@@ -128,8 +151,12 @@ def trajectory(solution: Solution, per_phase: int = 200, events=None) -> Traject
     names_u = list(dict.fromkeys(n for d in us for n in d))
 
     def join(parts, name):
-        return np.concatenate([p[name] if name in p else np.full(len(t), np.nan)
-                               for p, t in zip(parts, ts, strict=True)])
+        return np.concatenate(
+            [
+                p[name] if name in p else np.full(len(t), np.nan)
+                for p, t in zip(parts, ts, strict=True)
+            ]
+        )
 
     switching_out = {}
     for c, pieces in sw.items():
@@ -150,14 +177,24 @@ def trajectory(solution: Solution, per_phase: int = 200, events=None) -> Traject
 
 def failure_result(kind: str, method: str, failure: Failure, quantities=None) -> Result:
     advice = _FAILURE_ADVICE.get(failure.ipopt_status, "see IPOPT's status")
-    status = Status.INFEASIBLE if failure.ipopt_status == "Infeasible_Problem_Detected" else Status.SOLVER_FAILED
+    status = (
+        Status.INFEASIBLE
+        if failure.ipopt_status == "Infeasible_Problem_Detected"
+        else Status.SOLVER_FAILED
+    )
     message = (
         f"IPOPT stopped with {failure.ipopt_status} after {failure.iterations} iterations: "
         f"{advice}. The constraint that could not be met: {failure.violated} "
         f"(violated by {failure.violation:.3g})"
     )
-    return Result(kind, method, status, message, dict(quantities or {}),
-                  stats={"iterations": failure.iterations, "seconds": failure.seconds})
+    return Result(
+        kind,
+        method,
+        status,
+        message,
+        dict(quantities or {}),
+        stats={"iterations": failure.iterations, "seconds": failure.seconds},
+    )
 
 
 def events_of(outcome: Outcome) -> dict:
@@ -184,8 +221,16 @@ def solve(problem, method: str = "hermite-simpson", **options) -> Result:
     stats = dict(sol.stats)
     if out.first is not None and out.first is not sol:
         stats["first_solve_iterations"] = out.first.iterations
-    return Result(problem.kind, method, Status.UNVERIFIED, message, quantities,
-                  trajectory=trajectory(sol, events=events_of(out)), stats=stats, solution=sol)
+    return Result(
+        problem.kind,
+        method,
+        Status.UNVERIFIED,
+        message,
+        quantities,
+        trajectory=trajectory(sol, events=events_of(out)),
+        stats=stats,
+        solution=sol,
+    )
 
 
 __all__ = ["METHODS", "OPTIONS", "Outcome", "solve", "solve_problem"]

@@ -50,8 +50,13 @@ def solve_ocp(
     intervals=50,
     warm: Solution | None = None,
     durations=None,
+    smoothing: float = 0.0,
 ) -> Solution | Failure:
-    """Solve `problem` once on a uniform mesh of `intervals` per phase."""
+    """Solve `problem` once on a uniform mesh of `intervals` per phase.
+
+    `smoothing` adds that weight of control smoothing to every phase (see
+    `Phase.smoothing`); the reported objective never includes it.
+    """
     if isinstance(intervals, int):
         intervals = [intervals] * len(problem.phases)
     started = time.perf_counter()
@@ -61,7 +66,7 @@ def solve_ocp(
     if scale is None:
         j0 = float(tr.cost(x0))
         scale = abs(j0) if math.isfinite(j0) and abs(j0) > 1e-8 else 1.0
-    sol = tr.solver(x0=x0, lbx=tr.lbx, ubx=tr.ubx, lbg=tr.lbg, ubg=tr.ubg, p=scale)
+    sol = tr.solver(x0=x0, lbx=tr.lbx, ubx=tr.ubx, lbg=tr.lbg, ubg=tr.ubg, p=[scale, smoothing])
     st = tr.solver.stats()
     status = st.get("return_status", "unknown")
     iterations = int(st.get("iter_count", -1))
@@ -76,19 +81,36 @@ def solve_ocp(
         sch = lay.scheme
         D = float(x[lay.offset] * lay.duration_scale)
         X = x[lay.x_slice].reshape(lay.n_points, lay.nx) * lay.state_scale
-        U = (x[lay.u_slice].reshape(lay.n_controls, lay.nu) * lay.control_scale
-             if lay.nu else np.zeros((lay.n_controls, 0)))
+        U = (
+            x[lay.u_slice].reshape(lay.n_controls, lay.nu) * lay.control_scale
+            if lay.nu
+            else np.zeros((lay.n_controls, 0))
+        )
         nu_ = lam[lay.defect_rows].reshape(-1, lay.nx)[sch.costate_rows]
         lam_x = -nu_ / lay.state_scale / sch.costate_weight[:, None]
         if problem.maximize:
             lam_x = lam_x  # the costates of the minimised cost −J (documented)
-        phases.append(PhaseSolution(
-            lay.phase.name, t0, D, lay.states, lay.controls, sch, X, U,
-            t0 + D * sch.costate_tau, lam_x,
-        ))
+        phases.append(
+            PhaseSolution(
+                lay.phase.name,
+                t0,
+                D,
+                lay.states,
+                lay.controls,
+                sch,
+                X,
+                U,
+                t0 + D * sch.costate_tau,
+                lam_x,
+            )
+        )
         t0 += D
-    params = {n: float(v) for n, v in zip(
-        tr.parameters, x[len(x) - len(tr.parameters):] * tr.parameter_scale, strict=True)}
+    params = {
+        n: float(v)
+        for n, v in zip(
+            tr.parameters, x[len(x) - len(tr.parameters) :] * tr.parameter_scale, strict=True
+        )
+    }
     cost = float(tr.cost(x))
     objective = -cost if problem.maximize else cost
     stats = {

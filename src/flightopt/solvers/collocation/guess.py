@@ -151,8 +151,9 @@ class Warm:
 def initial_vector(tr: Transcribed, warm=None, durations=None) -> np.ndarray:
     """The scaled decision vector of the initial guess."""
     problem = tr.problem
-    params = {n: problem.parameter_guess.get(n, _middle(problem.parameters[n]))
-              for n in tr.parameters}
+    params = {
+        n: problem.parameter_guess.get(n, _middle(problem.parameters[n])) for n in tr.parameters
+    }
     if warm is not None:
         params.update({k: v for k, v in warm.solution.parameters.items() if k in params})
     pvec = np.array([params[n] for n in tr.parameters])
@@ -169,8 +170,13 @@ def initial_vector(tr: Transcribed, warm=None, durations=None) -> np.ndarray:
         D, X, U = phase_guess(
             lay, tr.functions[k], pvec, t0, x_start, warm if warm is not None else None, d
         )
-        parts.append(np.r_[D / lay.duration_scale, (X / lay.state_scale).ravel(),
-                           (U / lay.control_scale).ravel() if lay.nu else []])
+        parts.append(
+            np.r_[
+                D / lay.duration_scale,
+                (X / lay.state_scale).ravel(),
+                (U / lay.control_scale).ravel() if lay.nu else [],
+            ]
+        )
         x_start = {n: X[-1, i] for i, n in enumerate(lay.states)}
         t0 += D
     parts.append(pvec / tr.parameter_scale if len(pvec) else np.zeros(0))

@@ -4,7 +4,9 @@ The decision vector holds, phase by phase, the scaled duration, states and contr
 then the scaled free parameters. Every variable is divided by a scale taken from the
 user's reference value (`Phase.scale`) or else from its bounds, and every defect row by
 its state's scale, so that IPOPT sees numbers of order one. The cost is divided by an
-NLP parameter (the objective scale), which lets one built solver serve every guess:
+NLP parameter (the objective scale), and a second one adds control smoothing to every
+phase (for the solve that detects the switching structure), which lets one built
+solver serve every guess and both uses:
 building is the expensive part, and it is cached per (problem, transcription, mesh).
 """
 
@@ -139,7 +141,9 @@ class PhaseLayout:
         pd = {n: p[i] for i, n in enumerate(parameters)}
         f = _as_vector(ph.dynamics(xd, ud, pd, t), self.states, "dynamics", ph.name)
         lag = ph.lagrange(xd, ud, pd, t) if ph.lagrange is not None else 0
-        path = ca.vertcat(*[c.expression(xd, ud, pd, t) for c in ph.path]) if ph.path else ca.SX(0, 1)
+        path = (
+            ca.vertcat(*[c.expression(xd, ud, pd, t) for c in ph.path]) if ph.path else ca.SX(0, 1)
+        )
         args = [x, u, p, t]
         return (
             ca.Function("f", args, [f]),
@@ -205,7 +209,7 @@ class Transcribed:
 
 
 def _bounds_vector(layout: PhaseLayout, parameters_bounds):
-    ph, sch = layout.phase, layout.scheme
+    ph, _sch = layout.phase, layout.scheme
     lo = np.empty(layout.size)
     hi = np.empty(layout.size)
     dlo, dhi = ph.duration_bounds
@@ -240,20 +244,27 @@ def build(problem: OptimalControlProblem, method: str, intervals) -> Transcribed
     for ph, n in zip(problem.phases, intervals, strict=True):
         sch = transcription.build(method, n)
         lay = PhaseLayout(
-            ph, sch, tuple(ph.states), tuple(ph.controls),
+            ph,
+            sch,
+            tuple(ph.states),
+            tuple(ph.controls),
             np.array([_scale_of(ph, s) for s in ph.states]),
             np.array([_scale_of(ph, c) for c in ph.controls]) if ph.controls else np.zeros(0),
-            _duration_scale(ph), offset,
+            _duration_scale(ph),
+            offset,
         )
         layouts.append(lay)
         offset += lay.size
     pscale = np.array(
-        [max((abs(b) for b in problem.parameters[n] if math.isfinite(b) and b), default=1.0)
-         for n in parameters]
+        [
+            max((abs(b) for b in problem.parameters[n] if math.isfinite(b) and b), default=1.0)
+            for n in parameters
+        ]
     )
     n_total = offset + len(parameters)
     w = ca.SX.sym("w", n_total)
     obj_scale = ca.SX.sym("objective_scale")
+    smoothing = ca.SX.sym("smoothing")  # extra `Phase.smoothing` for every phase
     P = w[offset:] * ca.DM(pscale) if parameters else ca.SX(0, 1)
     pdict = {n: P[i] for i, n in enumerate(parameters)}
 
@@ -271,6 +282,7 @@ def build(problem: OptimalControlProblem, method: str, intervals) -> Transcribed
 
     t0 = ca.SX(problem.start_time)
     durations, initial, final, cost, functions = [], [], [], 0, []
+    penalty = 0
     for k, lay in enumerate(layouts):
         ph, sch = lay.phase, lay.scheme
         D = w[lay.offset] * lay.duration_scale
@@ -297,7 +309,13 @@ def build(problem: OptimalControlProblem, method: str, intervals) -> Transcribed
         if ph.path:
             vals = path.map(ne)(Xe, U, Pe, T)
             for i, c in enumerate(ph.path):
-                add(vals[i, :], c.lower, c.upper, f"path constraint '{c.name}' of phase '{ph.name}'")
+                add(
+                    vals[i, :], c.lower, c.upper, f"path constraint '{c.name}' of phase '{ph.name}'"
+                )
+        if lay.nu and lay.n_controls > 1:
+            Us = ca.reshape(w[lay.u_slice], lay.nu, lay.n_controls)
+            dU = Us[:, 1:] - Us[:, :-1]
+            penalty = penalty + (ph.smoothing + smoothing) * ca.sumsqr(dU)
         if ph.lagrange is not None:
             cost = cost + D * ca.mtimes(L.map(ne)(Xe, U, Pe, T), ca.DM(sch.weights))
         initial.append({n: X[i, 0] for i, n in enumerate(lay.states)})
@@ -307,9 +325,12 @@ def build(problem: OptimalControlProblem, method: str, intervals) -> Transcribed
             prev = layouts[k - 1]
             for i, n in enumerate(lay.states):
                 if n in prev.states:
-                    j = prev.states.index(n)
-                    add((final[k - 1][n] - X[i, 0]) / lay.state_scale[i], 0.0, 0.0,
-                        f"continuity of {n} from phase '{prev.phase.name}' to '{ph.name}'")
+                    add(
+                        (final[k - 1][n] - X[i, 0]) / lay.state_scale[i],
+                        0.0,
+                        0.0,
+                        f"continuity of {n} from phase '{prev.phase.name}' to '{ph.name}'",
+                    )
         t0 = t0 + D
     ends = Ends(problem, initial, final, ca.SX(problem.start_time), durations, pdict)
     for c in problem.boundary:
@@ -318,7 +339,7 @@ def build(problem: OptimalControlProblem, method: str, intervals) -> Transcribed
         cost = cost + problem.objective(ends)
     if problem.maximize:
         cost = -cost
-    nlp = {"x": w, "f": cost / obj_scale, "g": ca.vertcat(*g), "p": obj_scale}
+    nlp = {"x": w, "f": cost / obj_scale + penalty, "g": ca.vertcat(*g), "p": ca.vertcat(obj_scale, smoothing)}
     solver = ca.nlpsol("flightopt", "ipopt", nlp, IPOPT_OPTIONS)
     lbx, ubx = [], []
     for lay in layouts:
@@ -331,9 +352,19 @@ def build(problem: OptimalControlProblem, method: str, intervals) -> Transcribed
         ubx.append(np.array([hi / s]))
     cost_fn = ca.Function("cost", [w], [cost])
     out = Transcribed(
-        problem, method, layouts, parameters, pscale, solver,
-        np.concatenate(lbx), np.concatenate(ubx), np.concatenate(lbg), np.concatenate(ubg),
-        blocks, functions, time.perf_counter() - started,
+        problem,
+        method,
+        layouts,
+        parameters,
+        pscale,
+        solver,
+        np.concatenate(lbx),
+        np.concatenate(ubx),
+        np.concatenate(lbg),
+        np.concatenate(ubg),
+        blocks,
+        functions,
+        time.perf_counter() - started,
     )
     out.cost = cost_fn
     return out

@@ -49,11 +49,11 @@ class PhaseSolution:
     def control(self, t) -> np.ndarray:
         sch = self.scheme
         if not self.controls:
-            return np.zeros(np.shape(np.atleast_1d(t)) + (0,))
+            return np.zeros((*np.shape(np.atleast_1d(t)), 0))
         return transcription.interpolate(sch.control_tau, self.U, sch.control_groups, self._tau(t))
 
     def costate(self, t) -> np.ndarray:
-        out = np.empty(np.shape(np.atleast_1d(t)) + (len(self.states),))
+        out = np.empty((*np.shape(np.atleast_1d(t)), len(self.states)))
         for i in range(len(self.states)):
             out[:, i] = np.interp(t, self.costate_t, self.costates[:, i])
         return out

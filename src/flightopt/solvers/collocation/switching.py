@@ -10,6 +10,7 @@ the switching times free, so that a second solve puts the switches where they be
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass, replace
 
@@ -23,6 +24,9 @@ AT_BOUND = 1e-3
 SMEAR_POINTS = 3
 """Interior runs of at most this many collocation points between two bangs are the
 smear of one switch (a switch inside an interval shows on up to 3 points of HS)."""
+
+SINGULAR_SMOOTHING = 1e-6
+"""`Phase.smoothing` on interior arcs next to bang arcs (singular arcs)."""
 
 LOWER, INTERIOR, UPPER = "lower", "interior", "upper"
 
@@ -52,9 +56,10 @@ def _control_switches(t, u, lo, hi, t_start, t_end):
     runs = _runs(list(labels))
     if all(r[0] == INTERIOR for r in runs):
         return None
-    # A lone bang point inside an interior arc is noise.
-    for r in runs:
-        if r[0] != INTERIOR and r[2] - r[1] < 1 and 0 < runs.index(r) < len(runs) - 1:
+    # Short bangs inside an interior arc are the ringing of a singular arc, not arcs.
+    for k, r in enumerate(runs):
+        inside = 0 < k < len(runs) - 1 and runs[k - 1][0] == INTERIOR == runs[k + 1][0]
+        if r[0] != INTERIOR and r[2] - r[1] + 1 <= SMEAR_POINTS and inside:
             r[0] = INTERIOR
     runs = _merge(runs)
     arcs = []
@@ -67,7 +72,7 @@ def _control_switches(t, u, lo, hi, t_start, t_end):
     if not arcs:
         return None
     out = []
-    for k, (mode, a, b) in enumerate(arcs):
+    for k, (mode, a, _) in enumerate(arcs):
         if k == 0:
             start = t_start
         else:
@@ -122,15 +127,21 @@ def detect(solution: Solution):
             out.append(None)
             continue
         cuts = sorted({ph.start, ph.end} | {a[1] for sw in per_control.values() for a in sw})
-        cuts = [c for k, c in enumerate(cuts) if k == 0 or c - cuts[k - 1] > 1e-9 * max(ph.duration, 1e-300)]
+        cuts = [
+            c
+            for k, c in enumerate(cuts)
+            if k == 0 or c - cuts[k - 1] > 1e-9 * max(ph.duration, 1e-300)
+        ]
         arcs = []
-        for a, b in zip(cuts[:-1], cuts[1:], strict=True):
+        for a, b in itertools.pairwise(cuts):
             mid = 0.5 * (a + b)
             modes = {}
             for name in ph.controls:
                 sw = per_control.get(name)
-                modes[name] = INTERIOR if sw is None else next(
-                    (m for m, s0, s1 in sw if s0 <= mid <= s1), INTERIOR
+                modes[name] = (
+                    INTERIOR
+                    if sw is None
+                    else next((m for m, s0, s1 in sw if s0 <= mid <= s1), INTERIOR)
                 )
             arcs.append(Arc(a, b, modes))
         out.append(arcs)
@@ -181,16 +192,21 @@ def split(problem: OptimalControlProblem, arcs, intervals: int):
                 duration=(0.0, hi),
                 initial=phase.initial if k == 0 else {},
                 final=phase.final if k == len(phase_arcs) - 1 else {},
-                guess={n: v for n, v in phase.guess.items() if n not in controls and n != "duration"},
+                guess={
+                    n: v for n, v in phase.guess.items() if n not in controls and n != "duration"
+                },
             )
+            bang = all(arc.modes.get(n) != INTERIOR for n in phase.controls)
+            if not bang and len(phase_arcs) > 1:
+                sub = replace(sub, smoothing=max(phase.smoothing, SINGULAR_SMOOTHING))
             phases.append(sub)
             durations.append(arc.end - arc.start)
-            bang = all(arc.modes.get(n) != INTERIOR for n in phase.controls)
             meshes.append(max(8 if bang else 10, round(intervals * frac)))
         groups.append((phase.name, first, len(phases) - 1))
         if lo > 0 or math.isfinite(hi):
             name = phase.name
-            boundary.append(Constraint(
-                f"duration of {name}", lambda e, n=name: e.duration(n), lo, hi))
+            boundary.append(
+                Constraint(f"duration of {name}", lambda e, n=name: e.duration(n), lo, hi)
+            )
     refined = replace(problem, phases=tuple(phases), boundary=tuple(boundary), groups=tuple(groups))
     return refined, durations, meshes

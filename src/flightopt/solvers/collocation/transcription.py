@@ -75,8 +75,18 @@ def trapezoidal(n: int) -> Scheme:
     w[[0, -1]] = h / 2
     groups = tuple(np.array([k, k + 1]) for k in range(n))
     return Scheme(
-        "trapezoidal", n, tau, np.arange(n + 1), A, B, w,
-        rows, (tau[:-1] + tau[1:]) / 2, np.ones(n), groups, groups,
+        "trapezoidal",
+        n,
+        tau,
+        np.arange(n + 1),
+        A,
+        B,
+        w,
+        rows,
+        (tau[:-1] + tau[1:]) / 2,
+        np.ones(n),
+        groups,
+        groups,
     )
 
 
@@ -99,8 +109,13 @@ def hermite_simpson(n: int) -> Scheme:
     )
     B = sparse.csr_matrix(
         (
-            np.r_[np.full(n, h / 6), np.full(n, 4 * h / 6), np.full(n, h / 6),
-                  np.full(n, h / 8), np.full(n, -h / 8)],
+            np.r_[
+                np.full(n, h / 6),
+                np.full(n, 4 * h / 6),
+                np.full(n, h / 6),
+                np.full(n, h / 8),
+                np.full(n, -h / 8),
+            ],
             (np.r_[r1, r1, r1, r2, r2], np.r_[lo, mid, hi, lo, hi]),
         ),
         shape=(2 * n, m),
@@ -111,8 +126,18 @@ def hermite_simpson(n: int) -> Scheme:
     np.add.at(w, hi, h / 6)
     groups = tuple(np.array([a, b, c]) for a, b, c in zip(lo, mid, hi, strict=True))
     return Scheme(
-        "hermite-simpson", n, tau, np.arange(m), A, B, w,
-        r1, tau[mid], np.ones(n), groups, groups,
+        "hermite-simpson",
+        n,
+        tau,
+        np.arange(m),
+        A,
+        B,
+        w,
+        r1,
+        tau[mid],
+        np.ones(n),
+        groups,
+        groups,
     )
 
 
@@ -162,8 +187,18 @@ def radau(n: int, degree: int = RADAU_DEGREE) -> Scheme:
     state_groups = tuple(np.arange(j * degree, (j + 1) * degree + 1) for j in range(n))
     control_groups = tuple(np.arange(j * degree, (j + 1) * degree) for j in range(n))
     return Scheme(
-        "radau", n, tau, evaluation, A, B, weights,
-        np.arange(n_def), tau[evaluation], np.tile(w, n), state_groups, control_groups,
+        "radau",
+        n,
+        tau,
+        evaluation,
+        A,
+        B,
+        weights,
+        np.arange(n_def),
+        tau[evaluation],
+        np.tile(w, n),
+        state_groups,
+        control_groups,
     )
 
 

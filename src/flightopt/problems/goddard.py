@@ -1,0 +1,77 @@
+"""The Goddard rocket: maximal altitude of a vertical climb with drag (COPS 3.0, §3).
+
+Notation (Dolan, Moré, Munson, *Benchmarking optimization software with COPS 3.0*,
+ANL/MCS-TM-273, 2004, problem 3): altitude h, speed v, mass m; thrust T ∈ [0, T_max];
+ḣ = v, v̇ = (T − D(h, v))/m − g(h), ṁ = −T/c, with D = D_c v² e^{−h_c (h − h0)/h0} and
+g = g0 (h0/h)². The burn ends at m = m_f; the final time is free; maximise h(t_f). The
+defaults are COPS's normalised values (h0 = v0 = ... = 1 units): T_max = 3.5 g0 m0,
+D_c = ½ v_c m0/g0 with v_c = 620, h_c = 500, c = ½ sqrt(g0 h0), m_f = 0.6 m0.
+
+The optimal thrust is bang–singular–bang: full thrust, a singular arc on which drag
+and thrust balance, then coasting. Methods: collocation (``hermite-simpson``,
+``radau``, ``trapezoidal``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import ClassVar
+
+from ..errors import InvalidInputError
+from . import _validate as check
+from ._reference import Reference
+
+
+@dataclass(frozen=True)
+class Goddard:
+    initial_altitude: float = 1.0
+    initial_velocity: float = 0.0
+    initial_mass: float = 1.0
+    gravity: float = 1.0
+    max_thrust: float = 3.5
+    drag_coefficient: float = 310.0
+    drag_decay: float = 500.0
+    """h_c: the drag falls as e^{−h_c (h − h0)/h0}."""
+    exhaust_velocity: float = 0.5
+    final_mass: float = 0.6
+
+    kind: ClassVar[str] = "goddard"
+    QUANTITIES: ClassVar[dict[str, str]] = {
+        "final_altitude": "",
+        "final_time": "",
+        "burn_time": "",
+        "singular_arc_start": "",
+        "singular_arc_end": "",
+    }
+
+    def __post_init__(self) -> None:
+        check.positive("initial_altitude", self.initial_altitude)
+        check.nonnegative("initial_velocity", self.initial_velocity)
+        m0 = check.positive("initial_mass", self.initial_mass)
+        check.positive("gravity", self.gravity)
+        check.positive("max_thrust", self.max_thrust)
+        check.nonnegative("drag_coefficient", self.drag_coefficient)
+        check.nonnegative("drag_decay", self.drag_decay)
+        check.positive("exhaust_velocity", self.exhaust_velocity)
+        mf = check.positive("final_mass", self.final_mass)
+        if mf >= m0:
+            raise InvalidInputError(
+                "final_mass", f"must be less than initial_mass = {m0:g}", mf
+            )
+        if self.max_thrust <= self.gravity * m0:
+            raise InvalidInputError(
+                "max_thrust",
+                f"must exceed the initial weight g0·m0 = {self.gravity * m0:g}: "
+                "the rocket cannot lift off",
+                self.max_thrust,
+            )
+
+
+COPS_FINAL_ALTITUDE = Reference(
+    source="COPS 3.0 (Dolan, Moré, Munson 2004), Goddard rocket, 100 trapezoidal intervals",
+    quantity="final_altitude",
+    printed=1.0128320,
+    decimals=7,
+)
+"""The NLP optimum on COPS's mesh (trapezoidal rule, nh = 100). The continuous problem's
+optimum is about 1.01284 (bang–singular–bang)."""

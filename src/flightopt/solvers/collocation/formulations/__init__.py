@@ -1,0 +1,40 @@
+"""Problem classes stated as optimal-control problems for the collocation layer.
+
+Each module gives `ocp(problem)` (cached, so that repeated solves of one problem reuse
+the built NLP) and `quantities(problem, outcome)`, the problem's named results read off
+the collocation answer; `solve_formulated` turns them into a `Result`.
+"""
+
+from __future__ import annotations
+
+from ....result import Result, Status
+from .. import OPTIONS, events_of, failure_result, solve_problem, trajectory
+
+
+def solve_formulated(problem, ocp, quantities, method: str, options: dict) -> Result:
+    unknown = set(options) - set(OPTIONS)
+    if unknown:
+        raise TypeError(f"unknown option(s) {sorted(unknown)}; collocation takes {list(OPTIONS)}")
+    out = solve_problem(ocp, method, **options)
+    if out.failure is not None:
+        return failure_result(problem.kind, method, out.failure)
+    sol = out.solution
+    message = f"IPOPT: {sol.ipopt_status} in {sol.iterations} iterations"
+    if out.structure:
+        message += f"; structure {out.structure}"
+    if out.note:
+        message += f"; {out.note}"
+    stats = dict(sol.stats)
+    if out.first is not None and out.first is not sol:
+        stats["first_solve_iterations"] = out.first.iterations
+        stats["first_solve_objective"] = out.first.objective
+    return Result(
+        problem.kind,
+        method,
+        Status.UNVERIFIED,
+        message,
+        quantities(problem, out),
+        trajectory=trajectory(sol, events=events_of(out)),
+        stats=stats,
+        solution=sol,
+    )
