@@ -32,6 +32,9 @@ def _parser() -> argparse.ArgumentParser:
     s = sub.add_parser("solve", help="solve a scenario file (TOML)")
     s.add_argument("scenario", help="path to the scenario file")
     s.add_argument("--method", help="override [solver] method (e.g. closed-form, shooting)")
+    s.add_argument(
+        "--intervals", type=int, help="override [solver] intervals (collocation mesh per phase)"
+    )
     s.add_argument("--json", action="store_true", help="print one JSON object")
     s.add_argument("--plot", metavar="PNG", help="write a figure of the trajectory")
     s.add_argument("--path", metavar="CSV", help="write the trajectory samples as CSV")
@@ -59,7 +62,12 @@ def _solve(args) -> int:
         scenario = scenario_io.load(args.scenario)
     except FlightoptError as exc:
         raise FlightoptError(f"{args.scenario}: {exc}") from None
-    result = solve(scenario.problem, method=args.method or scenario.method)
+    options = dict(scenario.options)
+    if args.intervals is not None:
+        if not 2 <= args.intervals <= scenario_io.MAX_INTERVALS:
+            raise FlightoptError(f"--intervals must be from 2 to {scenario_io.MAX_INTERVALS}")
+        options["intervals"] = args.intervals
+    result = solve(scenario.problem, method=args.method or scenario.method, **options)
     if args.json:
         print(json.dumps(result_to_dict(result, scenario.problem), indent=2))
     else:

@@ -55,9 +55,7 @@ class Goddard:
         check.positive("exhaust_velocity", self.exhaust_velocity)
         mf = check.positive("final_mass", self.final_mass)
         if mf >= m0:
-            raise InvalidInputError(
-                "final_mass", f"must be less than initial_mass = {m0:g}", mf
-            )
+            raise InvalidInputError("final_mass", f"must be less than initial_mass = {m0:g}", mf)
         if self.max_thrust <= self.gravity * m0:
             raise InvalidInputError(
                 "max_thrust",

@@ -10,10 +10,13 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 
-from ..errors import UnknownMethodError
+from ..errors import InvalidInputError, UnknownMethodError
 from ..result import Result
+from . import collocation
 from .closed_form import landing as landing_closed_form
 from .closed_form import zermelo as zermelo_closed_form
+from .collocation.formulations import goddard as goddard_collocation
+from .collocation.formulations import solve_formulated
 from .shooting import landing as landing_shooting
 from .shooting import zermelo as zermelo_shooting
 
@@ -21,8 +24,42 @@ from .shooting import zermelo as zermelo_shooting
 @dataclass(frozen=True)
 class Method:
     name: str
-    solve: Callable[[object], Result]
+    solve: Callable[..., Result]
     applies: Callable[[object], str | None]
+    options: tuple[str, ...] = ()
+    """The keyword options `solve` accepts (collocation: intervals, refine, guess, tolerance)."""
+
+
+def _always(problem) -> None:
+    return None
+
+
+TRANSCRIPTIONS = (
+    ("collocation", "hermite-simpson"),
+    ("hermite-simpson", "hermite-simpson"),
+    ("radau", "radau"),
+    ("trapezoidal", "trapezoidal"),
+)
+"""Collocation method names: ``collocation`` is Hermite–Simpson, the default."""
+
+
+def _collocation_methods(formulation=None) -> tuple[Method, ...]:
+    """The collocation methods of a problem class stated by `formulation` (a module with
+    `ocp(problem)` and `quantities(problem, outcome)`), or of a general OCP (None)."""
+
+    def make(transcription: str):
+        if formulation is None:
+            return lambda problem, **options: collocation.solve(problem, transcription, **options)
+
+        def solve(problem, **options):
+            return solve_formulated(problem, formulation, transcription, options)
+
+        return solve
+
+    applies = getattr(formulation, "applies", _always)
+    return tuple(
+        Method(name, make(tr), applies, collocation.OPTIONS) for name, tr in TRANSCRIPTIONS
+    )
 
 
 METHODS: dict[str, tuple[Method, ...]] = {
@@ -34,6 +71,8 @@ METHODS: dict[str, tuple[Method, ...]] = {
         Method("closed-form", zermelo_closed_form.solve, zermelo_closed_form.applies),
         Method("shooting", zermelo_shooting.solve, zermelo_shooting.applies),
     ),
+    "goddard": _collocation_methods(goddard_collocation),
+    "ocp": _collocation_methods(),
 }
 """Methods per problem kind, in the order `method="auto"` tries them."""
 
@@ -70,6 +109,15 @@ def choose(problem, method: str = "auto") -> Method:
     )
 
 
-def run(problem, method: str = "auto") -> Result:
+def run(problem, method: str = "auto", **options) -> Result:
     """Solve without verification (see `flightopt.solve` for the verified answer)."""
-    return choose(problem, method).solve(problem)
+    chosen = choose(problem, method)
+    unknown = sorted(set(options) - set(chosen.options))
+    if unknown:
+        takes = f"it takes {', '.join(chosen.options)}" if chosen.options else "it takes no options"
+        raise InvalidInputError(
+            f"solver.{unknown[0]}",
+            f"does not apply to method '{chosen.name}' ({takes}); "
+            "collocation methods take intervals, refine, guess, tolerance",
+        )
+    return chosen.solve(problem, **options)

@@ -83,8 +83,13 @@ def solve_problem(
     if method not in METHODS:
         raise ValueError(f"unknown transcription {method!r}; choose one of {', '.join(METHODS)}")
     # A warm start is interpolated in time, so it may come from a different phase split.
-    first = solve_ocp(problem, method, intervals, warm=_as_solution(guess),
-                      smoothing=DETECTION_SMOOTHING if refine else 0.0)
+    first = solve_ocp(
+        problem,
+        method,
+        intervals,
+        warm=_as_solution(guess),
+        smoothing=DETECTION_SMOOTHING if refine else 0.0,
+    )
     if isinstance(first, Failure):
         return Outcome(None, first, "", None, "")
     first = replace(first, tolerance=tolerance)

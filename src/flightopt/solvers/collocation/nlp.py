@@ -339,7 +339,12 @@ def build(problem: OptimalControlProblem, method: str, intervals) -> Transcribed
         cost = cost + problem.objective(ends)
     if problem.maximize:
         cost = -cost
-    nlp = {"x": w, "f": cost / obj_scale + penalty, "g": ca.vertcat(*g), "p": ca.vertcat(obj_scale, smoothing)}
+    nlp = {
+        "x": w,
+        "f": cost / obj_scale + penalty,
+        "g": ca.vertcat(*g),
+        "p": ca.vertcat(obj_scale, smoothing),
+    }
     solver = ca.nlpsol("flightopt", "ipopt", nlp, IPOPT_OPTIONS)
     lbx, ubx = [], []
     for lay in layouts:

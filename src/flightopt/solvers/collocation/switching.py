@@ -25,6 +25,8 @@ SMEAR_POINTS = 3
 """Interior runs of at most this many collocation points between two bangs are the
 smear of one switch (a switch inside an interval shows on up to 3 points of HS)."""
 
+SINGULAR_MESH_WEIGHT = 4.0
+"""Intervals per unit time on an interior arc, relative to a bang arc, in the refinement."""
 SINGULAR_SMOOTHING = 1e-6
 """`Phase.smoothing` on interior arcs next to bang arcs (singular arcs)."""
 
@@ -178,13 +180,20 @@ def split(problem: OptimalControlProblem, arcs, intervals: int):
         first = len(phases)
         total = sum(a.end - a.start for a in phase_arcs)
         lo, hi = phase.duration_bounds
+        # Mesh by duration, with interior (singular) arcs weighted up: a bang arc has
+        # fixed controls and smooth states, a singular arc a control to resolve.
+        weights = [
+            ((a.end - a.start) / total if total > 0 else 1.0)
+            * (1.0 if all(m != INTERIOR for m in a.modes.values()) else SINGULAR_MESH_WEIGHT)
+            for a in phase_arcs
+        ]
         for k, arc in enumerate(phase_arcs):
             controls = {}
             for name, b in phase.controls.items():
                 mode = arc.modes.get(name, INTERIOR)
                 blo, bhi = phase.bounds(name)
                 controls[name] = (blo, blo) if mode == LOWER else (bhi, bhi) if mode == UPPER else b
-            frac = (arc.end - arc.start) / total if total > 0 else 1 / len(phase_arcs)
+            frac = weights[k] / sum(weights)
             sub = replace(
                 phase,
                 name=f"{phase.name}[{k + 1}]",

@@ -1,8 +1,10 @@
 """Problem classes stated as optimal-control problems for the collocation layer.
 
 Each module gives `ocp(problem)` (cached, so that repeated solves of one problem reuse
-the built NLP) and `quantities(problem, outcome)`, the problem's named results read off
-the collocation answer; `solve_formulated` turns them into a `Result`.
+the built NLP), `quantities(problem, outcome)`, the problem's named results read off
+the collocation answer, and optionally `DEFAULT_INTERVALS` (mesh intervals per phase
+when the user gives none) and `applies(problem)` (None, or why collocation does not
+apply); `solve_formulated` turns them into a `Result`.
 """
 
 from __future__ import annotations
@@ -11,11 +13,13 @@ from ....result import Result, Status
 from .. import OPTIONS, events_of, failure_result, solve_problem, trajectory
 
 
-def solve_formulated(problem, ocp, quantities, method: str, options: dict) -> Result:
+def solve_formulated(problem, formulation, method: str, options: dict) -> Result:
+    """Solve `problem` as `formulation` states it, by the collocation `method`."""
     unknown = set(options) - set(OPTIONS)
     if unknown:
         raise TypeError(f"unknown option(s) {sorted(unknown)}; collocation takes {list(OPTIONS)}")
-    out = solve_problem(ocp, method, **options)
+    options = {"intervals": getattr(formulation, "DEFAULT_INTERVALS", 50), **options}
+    out = solve_problem(formulation.ocp(problem), method, **options)
     if out.failure is not None:
         return failure_result(problem.kind, method, out.failure)
     sol = out.solution
@@ -33,7 +37,7 @@ def solve_formulated(problem, ocp, quantities, method: str, options: dict) -> Re
         method,
         Status.UNVERIFIED,
         message,
-        quantities(problem, out),
+        formulation.quantities(problem, out),
         trajectory=trajectory(sol, events=events_of(out)),
         stats=stats,
         solution=sol,

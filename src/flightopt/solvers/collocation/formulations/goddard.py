@@ -9,7 +9,10 @@ from ....models import _backend as B
 from ....problems.goddard import Goddard
 from ....problems.ocp import OptimalControlProblem, Phase
 from .. import Outcome
-from ..switching import INTERIOR, LOWER, UPPER  # noqa: F401  (modes named in docs)
+
+DEFAULT_INTERVALS = 150
+"""Measured: the singular arc's re-simulation agrees with the collocated states to 5e-7
+of their scales at 150 intervals (2.7e-6 at 100, 3e-5 at 50); convergence ~h^3.5."""
 
 
 @functools.lru_cache(maxsize=32)
@@ -41,7 +44,10 @@ def ocp(p: Goddard) -> OptimalControlProblem:
         },
     )
     return OptimalControlProblem(
-        (climb,), objective=lambda e: e.final("h"), maximize=True, name="Goddard rocket",
+        (climb,),
+        objective=lambda e: e.final("h"),
+        maximize=True,
+        name="Goddard rocket",
         objective_scale=h0,
     )
 
