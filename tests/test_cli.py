@@ -80,7 +80,7 @@ def test_missing_scenario_file(capsys):
 def test_reproduce_json_rows(capsys):
     assert main(["reproduce", "--json"]) == 0
     rows = json.loads(capsys.readouterr().out)
-    assert len(rows) == 12 + 4  # soft landing (issue 2), Zermelo (issue 3)
+    assert len(rows) == 12 + 4 + 15  # soft landing (2), Zermelo (3), collocation (4)
     for row in rows:
         assert {"source", "quantity", "published", "computed", "verdict"} <= set(row)
     assert [r["verdict"] for r in rows].count("erratum") == 3
@@ -90,9 +90,11 @@ def test_reproduce_json_rows(capsys):
 def test_reproduce_text_table(capsys):
     assert main(["reproduce"]) == 0
     out = capsys.readouterr().out
-    assert re.search(r"Moravec 2011 \(seed 001\), Tab\. 4\.2 +switch_time +15\.4758", out)
+    assert re.search(
+        r"Moravec 2011 \(seed 001\), Tab\. 4\.2 +switch_time +closed-form +15\.4758", out
+    )
     assert "erratum (correct: 13.6395)" in out
-    assert "12 match, 3 erratum, 1 approximate" in out
+    assert "27 match, 3 erratum, 1 approximate" in out
     assert "agrees to 7 of its 8 printed decimals" in out
 
 

@@ -12,7 +12,10 @@ import pytest
 
 from flightopt import InvalidInputError, SoftLanding
 from flightopt.cli import main
-from flightopt.io.scenario import Scenario, from_dict, load, loads
+from flightopt.io.scenario import PROBLEMS, Scenario, from_dict, load, loads
+
+KINDS = ", ".join(f'"{k}"' for k in PROBLEMS)
+"""The problem kinds in the order the error message lists them."""
 
 EXAMPLES = sorted((Path(__file__).parents[1] / "examples").glob("*.toml"))
 
@@ -71,27 +74,27 @@ RULES = [
     ),
     pytest.param(
         scenario(top=""),
-        'problem: required; one of "soft-landing", "zermelo"',
+        f"problem: required; one of {KINDS}",
         id="missing-problem",
     ),
     pytest.param(
         scenario(top='problem = "hover"'),
-        'problem: unknown problem; one of "soft-landing", "zermelo" (got \'hover\')',
+        f"problem: unknown problem; one of {KINDS} (got 'hover')",
         id="unknown-problem-kind",
     ),
     pytest.param(
         scenario(top="problem = 3"),
-        'problem: unknown problem; one of "soft-landing", "zermelo" (got 3)',
+        f"problem: unknown problem; one of {KINDS} (got 3)",
         id="problem-not-a-string",
     ),
     pytest.param(
         scenario(top="problem = []"),
-        'problem: unknown problem; one of "soft-landing", "zermelo" (got [])',
+        f"problem: unknown problem; one of {KINDS} (got [])",
         id="problem-given-as-list",
     ),
     pytest.param(
         scenario(top="problem = {kind = 'soft-landing'}"),
-        'problem: unknown problem; one of "soft-landing", "zermelo" '
+        f"problem: unknown problem; one of {KINDS} "
         "(got {'kind': 'soft-landing'})",
         id="problem-given-as-table",
     ),

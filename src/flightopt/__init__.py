@@ -13,14 +13,31 @@
 from ._version import __version__
 from .api import solve
 from .errors import FlightoptError, InvalidInputError, UnknownMethodError
-from .problems import Environment, InitialState, Point, SoftLanding, Vehicle, Zermelo
+from .problems import (
+    Constraint,
+    Environment,
+    Goddard,
+    InitialState,
+    MaxRange,
+    OptimalControlProblem,
+    Phase,
+    Point,
+    SoftLanding,
+    Vehicle,
+    Zermelo,
+)
 from .result import Result, Status, Trajectory, Verification
 
 __all__ = [
+    "Constraint",
     "Environment",
     "FlightoptError",
+    "Goddard",
     "InitialState",
     "InvalidInputError",
+    "MaxRange",
+    "OptimalControlProblem",
+    "Phase",
     "Point",
     "Result",
     "SoftLanding",

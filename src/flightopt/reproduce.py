@@ -15,6 +15,7 @@ from dataclasses import dataclass
 from .api import solve
 from .problems._reference import PublishedCase
 from .problems.landing_cases import CASES as LANDING_CASES
+from .problems.ocp_cases import CASES as OCP_CASES
 from .problems.zermelo_cases import CASES as ZERMELO_CASES
 from .verification.landing import simulate
 
@@ -31,6 +32,7 @@ class Row:
     evidence: str = ""
     decimals: int = 4
     unit: str = ""
+    method: str = ""
 
     def as_dict(self) -> dict:
         return {
@@ -43,6 +45,7 @@ class Row:
             "corrected": self.corrected,
             "evidence": self.evidence,
             "unit": self.unit,
+            "method": self.method,
         }
 
 
@@ -85,7 +88,7 @@ def _zermelo_evidence(case: PublishedCase) -> str:
 
 
 def _case_rows(case: PublishedCase, evidence) -> list[Row]:
-    result = solve(case.problem)
+    result = solve(case.problem, case.method, **dict(case.options))
     units = getattr(case.problem, "QUANTITIES", {})
     rows = []
     for ref in case.references:
@@ -119,6 +122,7 @@ def _case_rows(case: PublishedCase, evidence) -> list[Row]:
                 note,
                 ref.decimals,
                 units.get(ref.quantity, ""),
+                result.method,
             )
         )
     return rows
@@ -131,4 +135,10 @@ def rows() -> list[Row]:
         out.extend(_case_rows(case, _landing_evidence))
     for case in ZERMELO_CASES:
         out.extend(_case_rows(case, _zermelo_evidence))
+    for case in OCP_CASES:
+        out.extend(_case_rows(case, _no_evidence))
     return out
+
+
+def _no_evidence(case: PublishedCase) -> str:
+    return ""

@@ -15,12 +15,14 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import FlightoptError, InvalidInputError
-from . import scenario_landing, scenario_zermelo
+from . import scenario_goddard, scenario_landing, scenario_max_range, scenario_zermelo
 from ._schema import section, unknown
 
 PROBLEMS = {
     "soft-landing": (scenario_landing.SCHEMA, scenario_landing.build),
     "zermelo": (scenario_zermelo.SCHEMA, scenario_zermelo.build),
+    "goddard": (scenario_goddard.SCHEMA, scenario_goddard.build),
+    "max-range": (scenario_max_range.SCHEMA, scenario_max_range.build),
 }
 """Problem kind → (schema, build(sections, base_dir) → problem)."""
 TOP_LEVEL = ("problem", "title")

@@ -54,4 +54,8 @@ class PublishedCase:
     problem: object
     references: tuple[Reference, ...]
     example: str
-    """The file in `examples/` that states this case as a scenario."""
+    """The file in `examples/` that states this case as a scenario ("" if none)."""
+    method: str = "auto"
+    """The method that reproduces it (a published mesh value needs that transcription)."""
+    options: tuple[tuple[str, object], ...] = ()
+    """Solver options (name, value), e.g. the published mesh's ``intervals``."""

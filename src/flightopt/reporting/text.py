@@ -50,11 +50,12 @@ def _fmt(value: float | None, decimals: int) -> str:
 
 def reproduce_table(rows: Sequence[Row]) -> str:
     """A table of source, quantity, printed, computed, verdict; errata explained below."""
-    header = ("source", "quantity", "published", "computed", "verdict")
+    header = ("source", "quantity", "method", "published", "computed", "verdict")
     body = [
         (
             r.source,
             r.quantity,
+            r.method,
             f"{r.published:.{r.decimals}f}",
             _fmt(r.computed, r.decimals),
             r.verdict

@@ -14,8 +14,11 @@ from ..errors import InvalidInputError, UnknownMethodError
 from ..result import Result
 from . import collocation
 from .closed_form import landing as landing_closed_form
+from .closed_form import max_range as max_range_closed_form
 from .closed_form import zermelo as zermelo_closed_form
 from .collocation.formulations import goddard as goddard_collocation
+from .collocation.formulations import landing as landing_collocation
+from .collocation.formulations import max_range as max_range_collocation
 from .collocation.formulations import solve_formulated
 from .shooting import landing as landing_shooting
 from .shooting import zermelo as zermelo_shooting
@@ -66,12 +69,17 @@ METHODS: dict[str, tuple[Method, ...]] = {
     "soft-landing": (
         Method("closed-form", landing_closed_form.solve, landing_closed_form.applies),
         Method("shooting", landing_shooting.solve, landing_shooting.applies),
+        *_collocation_methods(landing_collocation),
     ),
     "zermelo": (
         Method("closed-form", zermelo_closed_form.solve, zermelo_closed_form.applies),
         Method("shooting", zermelo_shooting.solve, zermelo_shooting.applies),
     ),
     "goddard": _collocation_methods(goddard_collocation),
+    "max-range": (
+        Method("closed-form", max_range_closed_form.solve, max_range_closed_form.applies),
+        *_collocation_methods(max_range_collocation),
+    ),
     "ocp": _collocation_methods(),
 }
 """Methods per problem kind, in the order `method="auto"` tries them."""

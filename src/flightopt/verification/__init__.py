@@ -3,9 +3,13 @@
 from __future__ import annotations
 
 from ..result import Result, Verification
-from . import landing, ocp, zermelo
+from . import landing, max_range, ocp, zermelo
 
-VERIFIERS = {"soft-landing": landing.verify, "zermelo": zermelo.verify}
+VERIFIERS = {
+    "soft-landing": landing.verify,
+    "zermelo": zermelo.verify,
+    "max-range": max_range.verify,
+}
 
 
 def verify(problem, result: Result) -> Verification:

@@ -41,7 +41,7 @@ def _rhs_factory(phase, ph_sol, params):
         return _with(phase, states, params, lambda t: fixed), lambda t: fixed
 
     def controls_at(t):
-        u = ph_sol.control(t)[0] if controls else []
+        u = ph_sol.control_at(t) if controls else []
         return {
             c: min(max(float(u[i]), lo), hi)
             for i, (c, (lo, hi)) in enumerate(zip(controls, bounds, strict=True))

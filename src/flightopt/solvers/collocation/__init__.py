@@ -96,7 +96,7 @@ def solve_problem(
     if not refine:
         return Outcome(first, None, "", first, "not refined (refine=False)")
     arcs = switching.detect(first)
-    if all(a is None for a in arcs):
+    if all(a is None or switching.all_interior(a) for a in arcs):
         return Outcome(
             first, None, "smooth controls", first, "no control on its bounds: nothing to refine"
         )
@@ -114,6 +114,13 @@ def solve_problem(
             "the answer is the unrefined mesh solution",
         )
     second = replace(second, tolerance=tolerance)
+    simpler = switching.simplify(second, problem)
+    if simpler is not None:
+        # An arc vanished or an interior arc ended on a bound: solve the simpler structure.
+        split2, durations2, meshes2 = switching.split(problem, simpler, n)
+        third = solve_ocp(split2, method, meshes2, warm=second, durations=durations2)
+        if not isinstance(third, Failure) and third.objective_is_no_worse(second):
+            second, structure = replace(third, tolerance=tolerance), switching.describe(simpler)
     return Outcome(
         second,
         None,

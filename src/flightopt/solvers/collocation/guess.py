@@ -2,8 +2,9 @@
 
 Per phase, in order of preference: the user's `Phase.guess` entry; a previous solution
 (warm start, interpolated in absolute time); for a state fixed at both ends, the straight
-line between them; otherwise a simulation of the dynamics under a simple control (each
-control at the middle of its bounds) from the guessed initial state, kept only where it
+line between them; otherwise a simulation of the dynamics under a simple control (the guessed
+controls at the phase's start: the user's, or the middle of the bounds) from the guessed
+initial state, kept only where it
 stays finite and inside the state bounds; failing that, the initial value held constant.
 """
 
@@ -100,8 +101,9 @@ def phase_guess(lay: PhaseLayout, functions, params, t0, x_start, warm=None, dur
         for i, n in enumerate(lay.states):
             if _fixed(ph.end_bounds("initial", n)) is None and n not in x_start:
                 x0[i] = _middle(ph.end_bounds("initial", n))
-        u_mid = np.array([_middle(ph.bounds(n)) for n in lay.controls])
-        sim = _simulate(lay, functions[0], x0, u_mid, params, t0, D, tau)
+        # The simple control: the guessed controls at the start of the phase.
+        u_first = U[0] if len(U) else np.zeros(0)
+        sim = _simulate(lay, functions[0], x0, u_first, params, t0, D, tau)
         for i in todo:
             lo, hi = ph.bounds(lay.states[i])
             column = None if sim is None else sim[:, i]

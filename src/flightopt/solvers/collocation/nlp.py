@@ -26,6 +26,9 @@ IPOPT_OPTIONS = {
     "ipopt.print_level": 0,
     "ipopt.sb": "yes",
     "print_time": False,
+    # Trial points may leave the model's domain (a mass near zero); IPOPT backs off by
+    # itself, and library code must not print.
+    "show_eval_warnings": False,
     "ipopt.tol": 1e-10,
     "ipopt.acceptable_tol": 1e-7,
     "ipopt.acceptable_iter": 5,

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 
@@ -52,6 +53,34 @@ class PhaseSolution:
             return np.zeros((*np.shape(np.atleast_1d(t)), 0))
         return transcription.interpolate(sch.control_tau, self.U, sch.control_groups, self._tau(t))
 
+    @functools.cached_property
+    def _control_polynomials(self) -> list:
+        """Per interval, per control, the interpolating polynomial's coefficients
+        (highest power first, in τ) as plain floats, for `control_at`."""
+        sch = self.scheme
+        tau_u = sch.control_tau
+        out = []
+        for group in sch.control_groups:
+            pts = tau_u[group]
+            coeffs = np.polyfit(pts, self.U[group], len(pts) - 1) if len(pts) > 1 else self.U[group]
+            out.append([list(map(float, coeffs[:, i])) for i in range(len(self.controls))])
+        return out
+
+    def control_at(self, t: float) -> list[float]:
+        """The controls at one instant (the same interpolant as `control`, evaluated
+        with plain floats: the hot path of the re-simulation)."""
+        d = self.duration if self.duration > 0 else 1.0
+        tau = min(max((t - self.start) / d, 0.0), 1.0)
+        n = self.scheme.intervals
+        polys = self._control_polynomials[min(int(tau * n), n - 1)]
+        out = []
+        for c in polys:
+            acc = 0.0
+            for a in c:
+                acc = acc * tau + a
+            out.append(acc)
+        return out
+
     def costate(self, t) -> np.ndarray:
         out = np.empty((*np.shape(np.atleast_1d(t)), len(self.states)))
         for i in range(len(self.states)):
@@ -76,6 +105,13 @@ class Solution:
     @property
     def final_time(self) -> float:
         return self.phases[-1].end
+
+    def objective_is_no_worse(self, other: Solution, rtol: float = 1e-8) -> bool:
+        """Whether this objective is at least as good as `other`'s, to `rtol`."""
+        slack = rtol * max(abs(other.objective), 1e-12)
+        if getattr(self.problem, "maximize", False):
+            return self.objective >= other.objective - slack
+        return self.objective <= other.objective + slack
 
     def phase_at(self, t: float) -> PhaseSolution:
         for ph in self.phases:

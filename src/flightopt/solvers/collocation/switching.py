@@ -19,12 +19,20 @@ import numpy as np
 from ...problems.ocp import Constraint, OptimalControlProblem
 from .solution import Solution
 
-AT_BOUND = 1e-3
-"""A control within this fraction of its range of a bound is on that bound."""
+AT_BOUND = 1e-6
+"""A control within this fraction of its range of a bound is on that bound. IPOPT puts
+a bang control within about 1e-9 of its bound; a smooth control that only touches a
+bound (Bryson's thrust direction at its extreme) comes within 1e-3 over several points,
+which must not read as an arc."""
+MIN_BANG_POINTS = 2
+"""A bang run needs this many points; a single point on a bound is a touch."""
 SMEAR_POINTS = 3
 """Interior runs of at most this many collocation points between two bangs are the
 smear of one switch (a switch inside an interval shows on up to 3 points of HS)."""
 
+MIN_ARC_INTERVALS = 10
+"""No arc of a refined problem gets fewer intervals than this, nor than half its fair
+share (a short burn arc resolved by 8 intervals missed 1e-6 in re-simulation)."""
 SINGULAR_MESH_WEIGHT = 4.0
 """Intervals per unit time on an interior arc, relative to a bang arc, in the refinement."""
 SINGULAR_SMOOTHING = 1e-6
@@ -56,6 +64,10 @@ def _control_switches(t, u, lo, hi, t_start, t_end):
     s = (u - lo) / (hi - lo)
     labels = np.where(s < AT_BOUND, LOWER, np.where(s > 1 - AT_BOUND, UPPER, INTERIOR))
     runs = _runs(list(labels))
+    for r in runs:
+        if r[0] != INTERIOR and r[2] - r[1] + 1 < MIN_BANG_POINTS:
+            r[0] = INTERIOR
+    runs = _merge(runs)
     if all(r[0] == INTERIOR for r in runs):
         return None
     # Short bangs inside an interior arc are the ringing of a singular arc, not arcs.
@@ -150,6 +162,60 @@ def detect(solution: Solution):
     return out
 
 
+COLLAPSED = 1e-7
+"""An arc shorter than this fraction of its phase has vanished in the refinement."""
+SHORT_INTERIOR = 1e-3
+"""An interior arc shorter than this fraction of its phase is tried as a plain switch."""
+
+
+def simplify(solution: Solution, original: OptimalControlProblem) -> list | None:
+    """Re-read a refined solution's arcs: drop those that shrank to nothing, relabel
+    interior arcs whose controls ended on a bound, merge equal neighbours. Returns the
+    simpler arcs per original phase, or None when nothing changed."""
+    changed, out = False, []
+    for phase, (_, first, last) in zip(original.phases, solution.problem.groups, strict=True):
+        arcs_in = solution.phases[first : last + 1]
+        total = sum(a.duration for a in arcs_in) or 1.0
+        kept = []
+        for ph, arc_phase in zip(arcs_in, solution.problem.phases[first : last + 1], strict=True):
+            if ph.duration < COLLAPSED * total and len(arcs_in) > 1:
+                changed = True
+                continue
+            interior = any(lo != hi for lo, hi in map(arc_phase.bounds, ph.controls))
+            if interior and ph.duration < SHORT_INTERIOR * total and len(arcs_in) > 1:
+                # Most likely the remnant of a smeared switch, on which the cost is flat
+                # to second order; the caller keeps the simpler answer only if it is
+                # no worse.
+                changed = True
+                continue
+            modes = {}
+            for i, c in enumerate(ph.controls):
+                lo, hi = arc_phase.bounds(c)
+                if lo == hi:
+                    olo, ohi = phase.bounds(c)
+                    modes[c] = LOWER if lo == olo else UPPER if lo == ohi else INTERIOR
+                    continue
+                s = (ph.U[:, i] - lo) / (hi - lo)
+                if np.all(s < AT_BOUND):
+                    modes[c], changed = LOWER, True
+                elif np.all(s > 1 - AT_BOUND):
+                    modes[c], changed = UPPER, True
+                else:
+                    modes[c] = INTERIOR
+            if kept and kept[-1].modes == modes:
+                kept[-1] = Arc(kept[-1].start, ph.end, modes)
+                changed = True
+            else:
+                kept.append(Arc(ph.start, ph.end, modes))
+        out.append(kept if len(arcs_in) > 1 or changed else None)
+    return out if changed else None
+
+
+def all_interior(phase_arcs) -> bool:
+    """A phase whose arcs have every control interior: nothing to refine."""
+    return all(m == INTERIOR for a in phase_arcs for m in a.modes.values())
+
+
 def describe(arcs) -> str:
     """'u: lower → upper' for the whole problem."""
     parts = []
@@ -210,7 +276,8 @@ def split(problem: OptimalControlProblem, arcs, intervals: int):
                 sub = replace(sub, smoothing=max(phase.smoothing, SINGULAR_SMOOTHING))
             phases.append(sub)
             durations.append(arc.end - arc.start)
-            meshes.append(max(8 if bang else 10, round(intervals * frac)))
+            least = max(MIN_ARC_INTERVALS, intervals // (2 * len(phase_arcs)))
+            meshes.append(max(least, round(intervals * frac)))
         groups.append((phase.name, first, len(phases) - 1))
         if lo > 0 or math.isfinite(hi):
             name = phase.name

@@ -10,9 +10,10 @@ from ....problems.goddard import Goddard
 from ....problems.ocp import OptimalControlProblem, Phase
 from .. import Outcome
 
-DEFAULT_INTERVALS = 150
-"""Measured: the singular arc's re-simulation agrees with the collocated states to 5e-7
-of their scales at 150 intervals (2.7e-6 at 100, 3e-5 at 50); convergence ~h^3.5."""
+DEFAULT_INTERVALS = 200
+"""Measured (Hermite–Simpson): the singular arc's re-simulation agrees with the collocated
+states to 2e-7 of their scales at 200 intervals, 5e-7 to 1.5e-6 at 150, 2.7e-6 at 100,
+3e-5 at 50 (convergence about h^3.5); the tolerance is 1e-6."""
 
 
 @functools.lru_cache(maxsize=32)

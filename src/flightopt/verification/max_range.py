@@ -1,0 +1,149 @@
+"""Independent re-simulation of a maximum-range answer (MODELS.md §3; seed 002 §4.2).
+
+The claimed controls — the thrust angle law `Result.control_laws["thrust_angle"]` at the
+full mass flow K over [0, t0], then the engine off over [t0, tk] — are integrated with
+`scipy.integrate.solve_ivp` (the problem's `rhs`, seed 002 eq. 4.34) over the two fixed
+intervals: no events, no closed form, nothing shared with the solver but the equations
+of motion. At tk the rocket must be on the ground, y(tk) = 0, at the claimed range
+x(tk); it must not pass below the ground before, burn more than m0 − m_k, or thrust
+outside 0 ≤ α ≤ π/2.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from ..problems.max_range import MaxRange
+from ..result import Result, Trajectory, Verification
+
+RTOL = 1e-12
+ATOL_RELATIVE = 1e-13
+"""Absolute tolerance per state, relative to its scale (length, speed, mass)."""
+INTEGRATOR = "DOP853"
+RELATIVE_TOLERANCE = 1e-9
+"""Landing and range misses are held to 1e-9 of the length scale v²/g (v = k ln(m0/m_k)).
+Measured against the closed form: 1.8e-13 in y(tk) and 1.7e-13 in x(tk) for the seed's
+vehicle; at most 7e-13 over thrust-to-weight 1.05 to 1000, mass ratios m0/m_k 1.1 to 20
+and k 300 to 4000 m/s. The limit leaves a margin of more than 1000 for the rounding of
+t0, tk and α that other solvers' answers carry."""
+SAMPLES_PER_PHASE = 400
+
+
+def _scales(problem: MaxRange) -> dict[str, float]:
+    length = problem.ballistic_range
+    return {"length": length, "speed": problem.ideal_speed, "mass": problem.vehicle.mass}
+
+
+def _fly(problem, angle_law, mass_flow, t0, t1, state0, atol):
+    if t1 <= t0:
+        return None, np.asarray(state0, float)
+    sol = solve_ivp(
+        lambda t, s: problem.rhs(t, s, mass_flow, float(angle_law(t))),
+        (t0, t1),
+        np.asarray(state0, float),
+        method=INTEGRATOR,
+        rtol=RTOL,
+        atol=atol,
+        dense_output=True,
+    )
+    if not sol.success:
+        raise RuntimeError(f"solve_ivp failed on [{t0:.6g}, {t1:.6g}] s: {sol.message}")
+    return sol, sol.y[:, -1]
+
+
+def simulate(problem: MaxRange, angle_law, burn_time: float, final_time: float):
+    """Fly the burn and the coast; returns (trajectory, state at burnout, end state)."""
+    veh = problem.vehicle
+    sc = _scales(problem)
+    atol = ATOL_RELATIVE * np.array(
+        [sc["length"], sc["length"], sc["speed"], sc["speed"], sc["mass"]]
+    )
+    s0 = np.array([0.0, 0.0, 0.0, 0.0, veh.mass])
+    burn, s1 = _fly(problem, angle_law, veh.max_mass_flow, 0.0, burn_time, s0, atol)
+    coast, s2 = _fly(problem, angle_law, 0.0, burn_time, final_time, s1, atol)
+    ts, ys, flows = [], [], []
+    for sol, a, b, u in (
+        (burn, 0.0, burn_time, veh.max_mass_flow),
+        (coast, burn_time, final_time, 0.0),
+    ):
+        if sol is not None:
+            t = np.linspace(a, b, SAMPLES_PER_PHASE)
+            ts.append(t)
+            ys.append(sol.sol(t))
+            flows.append(np.full(t.shape, u))
+    t = np.concatenate(ts) if ts else np.zeros(1)
+    y = np.concatenate(ys, axis=1) if ys else s0[:, None]
+    flow = np.concatenate(flows) if flows else np.zeros(1)
+    trajectory = Trajectory(
+        t=t,
+        states=dict(zip(("x", "y", "vx", "vy", "m"), y, strict=True)),
+        controls={
+            "mass_flow": flow,
+            "thrust": flow * veh.exhaust_velocity,
+            "thrust_angle": np.array([float(angle_law(s)) for s in t]),
+        },
+        events={"burnout": float(burn_time), "landing": float(final_time)},
+    )
+    return trajectory, s1, s2
+
+
+def tolerances(problem: MaxRange) -> dict[str, float]:
+    length = RELATIVE_TOLERANCE * _scales(problem)["length"]
+    return {
+        "altitude_error": length,
+        "range_error": length,
+        "ground_penetration": length,
+        "propellant_excess": 1e-12 * problem.vehicle.mass,
+        "angle_outside_bounds": 0.0,
+    }
+
+
+def verify(problem: MaxRange, result: Result) -> Verification:
+    tol = tolerances(problem)
+    q = result.quantities
+    t0, tk, claimed = q["burn_time"], q["final_time"], q["range"]
+    law = result.control_laws.get("thrust_angle")
+    if law is None:
+        return Verification(
+            False,
+            dict.fromkeys(tol, math.nan),
+            tol,
+            "the result carries no thrust-angle law (control_laws['thrust_angle']) to re-fly",
+        )
+    if not (0 < t0 < tk and math.isfinite(tk)):
+        return Verification(
+            False,
+            dict.fromkeys(tol, math.nan),
+            tol,
+            f"inadmissible times t0 = {t0:g} s, tk = {tk:g} s (need 0 < t0 < tk)",
+        )
+    try:
+        trajectory, burnout, end = simulate(problem, law, t0, tk)
+    except RuntimeError as exc:
+        return Verification(
+            False, dict.fromkeys(tol, math.nan), tol, f"the re-simulation failed: {exc}"
+        )
+    angles = trajectory.controls["thrust_angle"][trajectory.controls["mass_flow"] > 0]
+    # y(tk) = 0 is met only to the tolerance, so the last samples may dip below by as much.
+    errors = {
+        "altitude_error": abs(float(end[1])),
+        "range_error": abs(float(end[0]) - claimed),
+        "ground_penetration": max(0.0, -float(np.min(trajectory.states["y"]))),
+        "propellant_excess": max(0.0, problem.vehicle.dry_mass - float(burnout[4])),
+        "angle_outside_bounds": float(
+            max(0.0, -np.min(angles), np.max(angles) - 0.5 * math.pi) if angles.size else 0.0
+        ),
+    }
+    failed = [k for k in tol if not errors[k] <= tol[k]]
+    if failed:
+        words = "; ".join(f"{k.replace('_', ' ')} {errors[k]:.3g} > {tol[k]:.3g}" for k in failed)
+        message = f"re-simulation of the controls misses the claimed flight: {words}"
+    else:
+        message = (
+            f"re-simulated landing: |y(tk)| = {errors['altitude_error']:.2g} m, "
+            f"|x(tk) − range| = {errors['range_error']:.2g} m"
+        )
+    return Verification(not failed, errors, tol, message, f"solve_ivp {INTEGRATOR}", trajectory)
