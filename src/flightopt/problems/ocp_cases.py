@@ -111,7 +111,7 @@ CASES: tuple[PublishedCase, ...] = (
     ),
     PublishedCase(
         "moon_lander_collocation",
-        "Moon lander, collocation (structure found, then refined)",
+        "Moon lander, Radau collocation (structure found, then refined)",
         MOON_LANDER,
         (
             Reference(MOON_SOURCE, "final_mass", 0.3953543640, 9),
@@ -119,9 +119,11 @@ CASES: tuple[PublishedCase, ...] = (
             Reference(MOON_SOURCE, "final_time", 1.3968080891, 9),
         ),
         "moon_lander.toml",
-        method="collocation",
+        method="radau",
         # The switch and landing times follow from the end conditions, which IPOPT meets
-        # to its tolerance 1e-10: 9 decimals is what the collocation can promise.
+        # to its tolerance 1e-10: 9 decimals is what the collocation can promise. Radau
+        # at 100 intervals is there (errors ≤ 1.2e-10, measured); Hermite–Simpson needs
+        # about 150 (1.3e-9 in t_f at 100).
         options=(("intervals", 100),),
     ),
     PublishedCase(

@@ -44,6 +44,29 @@ def _worst_violation(tr: Transcribed, g: np.ndarray) -> tuple[str, float]:
     return what, float(excess[row])
 
 
+def _binding_bounds(tr: Transcribed, x: np.ndarray, limit: int = 3) -> list[str]:
+    """States held on one of their (inequality) path bounds at the last iterate: in an
+    infeasible problem, usually the limit that makes the target unreachable."""
+    out = []
+    for lay in tr.layouts:
+        X = x[lay.x_slice].reshape(lay.n_points, lay.nx)
+        for i, name in enumerate(lay.states):
+            lo, hi = lay.phase.bounds(name)
+            if lo == hi:
+                continue
+            start = lay.phase.end_bounds("initial", name)
+            for side, bound in (("lower", lo), ("upper", hi)):
+                if not math.isfinite(bound) or start == (bound, bound):
+                    continue  # a state that starts on its bound may rest there
+                scaled = bound / lay.state_scale[i]
+                on = np.abs(X[1:-1, i] - scaled) <= 1e-6 * max(1.0, abs(scaled))
+                if np.any(on):
+                    out.append(
+                        f"{name} is on its {side} bound {bound:g} in phase '{lay.phase.name}'"
+                    )
+    return out[:limit]
+
+
 def solve_ocp(
     problem: OptimalControlProblem,
     method: str = "hermite-simpson",
@@ -74,6 +97,9 @@ def solve_ocp(
     x = np.asarray(sol["x"]).ravel()
     if status not in CONVERGED:
         what, amount = _worst_violation(tr, np.asarray(sol["g"]).ravel())
+        binding = _binding_bounds(tr, x)
+        if binding:
+            what += "; at the last iterate " + ", ".join(binding)
         return Failure(status, iterations, what, amount, seconds)
     lam = np.asarray(sol["lam_g"]).ravel() * scale
     phases, t0 = [], problem.start_time

@@ -31,8 +31,8 @@ SMEAR_POINTS = 3
 smear of one switch (a switch inside an interval shows on up to 3 points of HS)."""
 
 MIN_ARC_INTERVALS = 10
-"""No arc of a refined problem gets fewer intervals than this, nor than half its fair
-share (a short burn arc resolved by 8 intervals missed 1e-6 in re-simulation)."""
+"""No arc of a refined problem gets fewer intervals than this (a short burn arc resolved
+by 8 intervals missed 1e-6 in re-simulation)."""
 SINGULAR_MESH_WEIGHT = 4.0
 """Intervals per unit time on an interior arc, relative to a bang arc, in the refinement."""
 SINGULAR_SMOOTHING = 1e-6
@@ -276,8 +276,10 @@ def split(problem: OptimalControlProblem, arcs, intervals: int):
                 sub = replace(sub, smoothing=max(phase.smoothing, SINGULAR_SMOOTHING))
             phases.append(sub)
             durations.append(arc.end - arc.start)
-            least = max(MIN_ARC_INTERVALS, intervals // (2 * len(phase_arcs)))
-            meshes.append(max(least, round(intervals * frac)))
+            # Half the intervals shared equally (each arc is a smooth problem of its own,
+            # however short), half by (weighted) duration.
+            share = intervals / (2 * len(phase_arcs)) + intervals * frac / 2
+            meshes.append(max(MIN_ARC_INTERVALS, round(share)))
         groups.append((phase.name, first, len(phases) - 1))
         if lo > 0 or math.isfinite(hi):
             name = phase.name

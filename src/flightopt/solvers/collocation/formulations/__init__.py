@@ -3,11 +3,14 @@
 Each module gives `ocp(problem)` (cached, so that repeated solves of one problem reuse
 the built NLP), `quantities(problem, outcome)`, the problem's named results read off
 the collocation answer, and optionally `DEFAULT_INTERVALS` (mesh intervals per phase
-when the user gives none) and `applies(problem)` (None, or why collocation does not
-apply); `solve_formulated` turns them into a `Result`.
+when the user gives none), `applies(problem)` (None, or why collocation does not
+apply) and `infeasibility(problem)` (a physical reason the problem has no solution, or
+None; quoted when IPOPT fails); `solve_formulated` turns them into a `Result`.
 """
 
 from __future__ import annotations
+
+from dataclasses import replace
 
 from ....result import Result, Status
 from .. import OPTIONS, events_of, failure_result, solve_problem, trajectory
@@ -21,7 +24,12 @@ def solve_formulated(problem, formulation, method: str, options: dict) -> Result
     options = {"intervals": getattr(formulation, "DEFAULT_INTERVALS", 50), **options}
     out = solve_problem(formulation.ocp(problem), method, **options)
     if out.failure is not None:
-        return failure_result(problem.kind, method, out.failure)
+        failed = failure_result(problem.kind, method, out.failure)
+        explain = getattr(formulation, "infeasibility", None)
+        reason = explain(problem) if explain is not None and not failed.success else None
+        if reason:
+            failed = replace(failed, message=f"{failed.message}. The physical reason: {reason}")
+        return failed
     sol = out.solution
     message = f"IPOPT: {sol.ipopt_status} in {sol.iterations} iterations"
     if out.structure:

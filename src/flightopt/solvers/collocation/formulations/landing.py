@@ -16,9 +16,13 @@ import math
 
 from ....problems.landing import SoftLanding
 from ....problems.ocp import OptimalControlProblem, Phase
+from ....result import Status
 from .. import Outcome
 
-DEFAULT_INTERVALS = 50
+DEFAULT_INTERVALS = 100
+"""Measured on the six seed cases: at 100 intervals the refined t* and T agree with the
+closed forms to 1e-7 s (Radau, Hermite–Simpson); at 50 the variable-mass burn of Resl
+Tab. 4.2 (16 intervals on the burn arc) leaves T off by 3.3e-6 s with Radau."""
 
 
 def _fall_time(p: SoftLanding) -> float:
@@ -88,6 +92,15 @@ def quantities(p: SoftLanding, out: Outcome) -> dict:
         q["switch_time"] = arcs[0].end
         q["burn_time"] = T - arcs[0].end
     return q
+
+
+def infeasibility(p: SoftLanding) -> str | None:
+    """The physical reason this landing is impossible, from the shooting on the seeds'
+    structure (thrust-to-weight, missing propellant, below the stopping curve), or None."""
+    from ...shooting import landing as shooting
+
+    answer = shooting.solve(p)
+    return answer.message if answer.status is Status.INFEASIBLE else None
 
 
 def seeds_structure(result) -> bool:
