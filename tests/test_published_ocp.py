@@ -46,11 +46,13 @@ def test_goddard_is_bang_singular_bang(results):
     r = results["cops_goddard_continuous"]
     assert "structure T: upper → interior → lower" in r.message
     assert len(r.solution.phases) == 3
-    # Measured with Hermite–Simpson at 200 intervals and Radau at 150–200: the switches
-    # agree to 2e-6 and h(T) to 1e-9 between meshes and transcriptions.
-    assert r["singular_arc_start"] == pytest.approx(0.023510, abs=5e-6)
-    assert r["singular_arc_end"] == pytest.approx(0.072688, abs=5e-6)
-    assert r["final_altitude"] == pytest.approx(1.0128369, abs=5e-8)
+    # Measured (Hermite–Simpson 200 and 300 intervals, Radau 150 and 200): h(T) from
+    # 1.0128369171 to 1.0128369181, the singular arc from 0.0235088–0.0235098 to
+    # 0.0727119–0.0727224. The end of the singular arc is the least determined number
+    # (h(T) is flat in it to second order).
+    assert r["singular_arc_start"] == pytest.approx(0.023509, abs=2e-6)
+    assert r["singular_arc_end"] == pytest.approx(0.072717, abs=2e-5)
+    assert r["final_altitude"] == pytest.approx(1.0128369176, abs=1e-9)
     full, singular, coast = (ph.U[:, 0] for ph in r.solution.phases)
     assert full.min() == 3.5 and coast.max() == 0.0
     assert 0 < singular.min() and singular.max() < 3.5

@@ -7,16 +7,20 @@ from matplotlib.figure import Figure
 
 from ..result import Result
 from .landing import landing_figure
+from .trajectory import trajectory_figure
 from .zermelo import zermelo_figure
 
 
 def figure(result: Result, problem, title: str = "") -> Figure:
-    """The standard figure for `result` of `problem`, whatever its kind."""
+    """The standard figure for `result` of `problem`, whatever its kind: a collocation
+    answer shows its states, controls, costates and switching functions."""
+    if result.solution is not None:
+        return trajectory_figure(result, title)
     if result.problem == "soft-landing":
         return landing_figure(result, title)
     if result.problem == "zermelo":
         return zermelo_figure(result, problem, title)
-    raise ValueError(f"no figure is defined for {result.problem} results")
+    return trajectory_figure(result, title)
 
 
-__all__ = ["figure", "landing_figure", "zermelo_figure"]
+__all__ = ["figure", "landing_figure", "trajectory_figure", "zermelo_figure"]

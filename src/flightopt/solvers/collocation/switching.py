@@ -35,8 +35,10 @@ MIN_ARC_INTERVALS = 10
 by 8 intervals missed 1e-6 in re-simulation)."""
 SINGULAR_MESH_WEIGHT = 4.0
 """Intervals per unit time on an interior arc, relative to a bang arc, in the refinement."""
-SINGULAR_SMOOTHING = 1e-6
-"""`Phase.smoothing` on interior arcs next to bang arcs (singular arcs)."""
+SINGULAR_SMOOTHING = 1e-5
+"""`Phase.smoothing` on interior arcs next to bang arcs (singular arcs). Measured on
+COPS Goddard (Hermite–Simpson, 200 intervals): 1e-5 converges in 21 iterations and moves
+h(T) by 1e-9; 1e-6 took 183 iterations on the same mesh; 1e-8 lets the control ring."""
 
 LOWER, INTERIOR, UPPER = "lower", "interior", "upper"
 
