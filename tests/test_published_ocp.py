@@ -53,6 +53,8 @@ def test_goddard_is_bang_singular_bang(results):
     assert r["singular_arc_start"] == pytest.approx(0.023509, abs=2e-6)
     assert r["singular_arc_end"] == pytest.approx(0.072717, abs=2e-5)
     assert r["final_altitude"] == pytest.approx(1.0128369176, abs=1e-9)
+    # σ < 0 on the full-thrust arc (the coast rides m = m_f and is not counted).
+    assert r.stats["switching_function_agreement"] == 1.0
     full, singular, coast = (ph.U[:, 0] for ph in r.solution.phases)
     assert full.min() == 3.5 and coast.max() == 0.0
     assert 0 < singular.min() and singular.max() < 3.5
@@ -69,6 +71,9 @@ def test_collocation_finds_the_seeds_structure_and_times(case, method):
     assert "structure u: lower → upper" in r.message
     assert r["switch_time"] == pytest.approx(exact["switch_time"], abs=1e-6)
     assert r["final_time"] == pytest.approx(exact["final_time"], abs=1e-6)
+    # The minimum principle agrees: σ = ∂H/∂u > 0 while coasting, < 0 while burning
+    # (measured: 1.0, except 0.997 for Resl Tab. 4.2, one sample next to the switch).
+    assert r.stats["switching_function_agreement"] >= 0.99
 
 
 @pytest.mark.parametrize("problem", [MEDITCH, MOON_LANDER], ids=["meditch", "moon"])

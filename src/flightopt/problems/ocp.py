@@ -87,6 +87,9 @@ class Phase:
     path: tuple[Constraint, ...] = ()
     scale: Mapping[str, float] = field(default_factory=dict)
     guess: Mapping[str, object] = field(default_factory=dict)
+    modes: Mapping[str, str] = field(default_factory=dict)
+    """For an arc made by switching-structure refinement: each control's mode on it
+    ("lower", "upper" or "interior"). Empty for a phase the user described."""
     smoothing: float = 0.0
     """Weight of a regularising penalty Σ (ΔU)² on the scaled controls between
     neighbouring collocation points, added to the NLP's scaled cost but not to the

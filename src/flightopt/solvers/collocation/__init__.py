@@ -187,6 +187,39 @@ def trajectory(solution: Solution, per_phase: int = 200, events=None) -> Traject
     )
 
 
+def switching_agreement(solution: Solution, traj: Trajectory) -> float | None:
+    """The minimum principle's check on the bang arcs of a refined answer: the share of
+    samples where the switching function has the sign that selects the bound the control
+    is on (σ > 0 on a lower arc, σ < 0 on an upper one, for the minimised cost). Arcs on
+    which a state rides its bound (Goddard's coast at m = m_f) are left out: there the
+    costates would need the state constraint's multiplier. None when no arc counts."""
+    agree = total = 0
+    for phase, ph in zip(solution.problem.phases, solution.phases, strict=True):
+        if _state_on_bound(phase, ph):
+            continue  # the costates lack the state constraint's multiplier there
+        inside = (traj.t > ph.start + 1e-6 * ph.duration) & (traj.t < ph.end - 1e-6 * ph.duration)
+        for c, mode in phase.modes.items():
+            sigma = traj.switching.get(c)
+            if mode == switching.INTERIOR or sigma is None:
+                continue
+            values = sigma[inside]
+            values = values[np.isfinite(values)]
+            if values.size == 0:
+                continue
+            agree += int(np.sum(values > 0 if mode == switching.LOWER else values < 0))
+            total += values.size
+    return agree / total if total else None
+
+
+def _state_on_bound(phase, ph) -> bool:
+    for i, name in enumerate(ph.states):
+        lo, hi = phase.bounds(name)
+        for b in (lo, hi):
+            if np.isfinite(b) and np.all(np.abs(ph.X[:, i] - b) <= 1e-9 * max(1.0, abs(b))):
+                return True
+    return False
+
+
 def failure_result(kind: str, method: str, failure: Failure, quantities=None) -> Result:
     advice = _FAILURE_ADVICE.get(failure.ipopt_status, "see IPOPT's status")
     status = (
@@ -233,13 +266,17 @@ def solve(problem, method: str = "hermite-simpson", **options) -> Result:
     stats = dict(sol.stats)
     if out.first is not None and out.first is not sol:
         stats["first_solve_iterations"] = out.first.iterations
+    traj = trajectory(sol, events=events_of(out))
+    agreement = switching_agreement(sol, traj)
+    if agreement is not None:
+        stats["switching_function_agreement"] = agreement
     return Result(
         problem.kind,
         method,
         Status.UNVERIFIED,
         message,
         quantities,
-        trajectory=trajectory(sol, events=events_of(out)),
+        trajectory=traj,
         stats=stats,
         solution=sol,
     )

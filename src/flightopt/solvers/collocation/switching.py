@@ -272,6 +272,7 @@ def split(problem: OptimalControlProblem, arcs, intervals: int):
                 guess={
                     n: v for n, v in phase.guess.items() if n not in controls and n != "duration"
                 },
+                modes={n: arc.modes.get(n, INTERIOR) for n in phase.controls},
             )
             bang = all(arc.modes.get(n) != INTERIOR for n in phase.controls)
             if not bang and len(phase_arcs) > 1:

@@ -13,7 +13,14 @@ from __future__ import annotations
 from dataclasses import replace
 
 from ....result import Result, Status
-from .. import OPTIONS, events_of, failure_result, solve_problem, trajectory
+from .. import (
+    OPTIONS,
+    events_of,
+    failure_result,
+    solve_problem,
+    switching_agreement,
+    trajectory,
+)
 
 
 def solve_formulated(problem, formulation, method: str, options: dict) -> Result:
@@ -40,13 +47,17 @@ def solve_formulated(problem, formulation, method: str, options: dict) -> Result
     if out.first is not None and out.first is not sol:
         stats["first_solve_iterations"] = out.first.iterations
         stats["first_solve_objective"] = out.first.objective
+    traj = trajectory(sol, events=events_of(out))
+    agreement = switching_agreement(sol, traj)
+    if agreement is not None:
+        stats["switching_function_agreement"] = agreement
     return Result(
         problem.kind,
         method,
         Status.UNVERIFIED,
         message,
         formulation.quantities(problem, out),
-        trajectory=trajectory(sol, events=events_of(out)),
+        trajectory=traj,
         stats=stats,
         solution=sol,
     )
