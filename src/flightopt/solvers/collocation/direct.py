@@ -83,13 +83,13 @@ def solve_ocp(
     if isinstance(intervals, int):
         intervals = [intervals] * len(problem.phases)
     started = time.perf_counter()
-    tr = transcribed(problem, method, intervals)
+    tr = transcribed(problem, method, intervals, with_smoothing=smoothing > 0)
     x0 = guesses.initial_vector(tr, guesses.Warm(warm) if warm is not None else None, durations)
     scale = problem.objective_scale
     if scale is None:
         j0 = float(tr.cost(x0))
         scale = abs(j0) if math.isfinite(j0) and abs(j0) > 1e-8 else 1.0
-    sol = tr.solver(x0=x0, lbx=tr.lbx, ubx=tr.ubx, lbg=tr.lbg, ubg=tr.ubg, p=[scale, smoothing])
+    sol = tr.solver(x0=x0, lbx=tr.lbx, ubx=tr.ubx, lbg=tr.lbg, ubg=tr.ubg, p=[scale, smoothing] if smoothing > 0 else [scale])
     st = tr.solver.stats()
     status = st.get("return_status", "unknown")
     iterations = int(st.get("iter_count", -1))
@@ -113,9 +113,9 @@ def solve_ocp(
             else np.zeros((lay.n_controls, 0))
         )
         nu_ = lam[lay.defect_rows].reshape(-1, lay.nx)[sch.costate_rows]
+        # λ = −ν/c (see transcription); for a maximised J these are the costates of the
+        # cost actually minimised, −J.
         lam_x = -nu_ / lay.state_scale / sch.costate_weight[:, None]
-        if problem.maximize:
-            lam_x = lam_x  # the costates of the minimised cost −J (documented)
         phases.append(
             PhaseSolution(
                 lay.phase.name,

@@ -4,9 +4,12 @@ The decision vector holds, phase by phase, the scaled duration, states and contr
 then the scaled free parameters. Every variable is divided by a scale taken from the
 user's reference value (`Phase.scale`) or else from its bounds, and every defect row by
 its state's scale, so that IPOPT sees numbers of order one. The cost is divided by an
-NLP parameter (the objective scale), and a second one adds control smoothing to every
-phase (for the solve that detects the switching structure), which lets one built
-solver serve every guess and both uses:
+NLP parameter (the objective scale), which lets one built solver serve every guess; an
+NLP built `with_smoothing` has a second parameter that adds control smoothing to every
+phase (for the solve that detects the switching structure). Without it, a phase gets the
+smoothing term only if its own `Phase.smoothing` is set: even at weight zero the term
+widens the Hessian's sparsity (measured: 1312 against 1111 nonzeros on COPS Goddard,
+up to 9 % slower solves). Building is the expensive part:
 building is the expensive part, and it is cached per (problem, transcription, mesh).
 """
 
@@ -63,13 +66,6 @@ def _duration_scale(phase: Phase) -> float:
     if math.isfinite(hi) and hi > 0:
         return hi
     return lo if lo > 0 else 1.0
-
-
-def _sparse_dm(matrix):
-    ca = _casadi()
-    coo = matrix.tocoo()
-    sp = ca.Sparsity.triplet(coo.shape[0], coo.shape[1], coo.row.tolist(), coo.col.tolist())
-    return ca.DM(sp, coo.data.tolist())
 
 
 def _as_vector(out, names: tuple[str, ...], what: str, phase: str):
@@ -236,7 +232,9 @@ def _bounds_vector(layout: PhaseLayout, parameters_bounds):
     return lo, hi
 
 
-def build(problem: OptimalControlProblem, method: str, intervals) -> Transcribed:
+def build(
+    problem: OptimalControlProblem, method: str, intervals, with_smoothing: bool = False
+) -> Transcribed:
     """Transcribe `problem` with `method` on `intervals` (one count per phase)."""
     import time
 
@@ -267,7 +265,8 @@ def build(problem: OptimalControlProblem, method: str, intervals) -> Transcribed
     n_total = offset + len(parameters)
     w = ca.SX.sym("w", n_total)
     obj_scale = ca.SX.sym("objective_scale")
-    smoothing = ca.SX.sym("smoothing")  # extra `Phase.smoothing` for every phase
+    # The extra `Phase.smoothing` for every phase, when built for structure detection.
+    smoothing = ca.SX.sym("smoothing") if with_smoothing else ca.SX(0, 1)
     P = w[offset:] * ca.DM(pscale) if parameters else ca.SX(0, 1)
     pdict = {n: P[i] for i, n in enumerate(parameters)}
 
@@ -305,7 +304,7 @@ def build(problem: OptimalControlProblem, method: str, intervals) -> Transcribed
         Xe = X[:, sch.evaluation.tolist()]
         Pe = ca.repmat(P, 1, ne)
         F = f.map(ne)(Xe, U, Pe, T)
-        defects = ca.mtimes(X, _sparse_dm(sch.A.T)) - D * ca.mtimes(F, _sparse_dm(sch.B.T))
+        defects = sch.defects(X, F, D)
         defects = defects / ca.repmat(ca.DM(lay.state_scale), 1, defects.shape[1])
         lay.defect_rows = slice(row, row + defects.numel())
         add(defects, 0.0, 0.0, f"the dynamics of phase '{ph.name}' (collocation defects)")
@@ -315,10 +314,11 @@ def build(problem: OptimalControlProblem, method: str, intervals) -> Transcribed
                 add(
                     vals[i, :], c.lower, c.upper, f"path constraint '{c.name}' of phase '{ph.name}'"
                 )
-        if lay.nu and lay.n_controls > 1:
+        if lay.nu and lay.n_controls > 1 and (with_smoothing or ph.smoothing > 0):
             Us = ca.reshape(w[lay.u_slice], lay.nu, lay.n_controls)
             dU = Us[:, 1:] - Us[:, :-1]
-            penalty = penalty + (ph.smoothing + smoothing) * ca.sumsqr(dU)
+            weight = ph.smoothing + smoothing if with_smoothing else ph.smoothing
+            penalty = penalty + weight * ca.sumsqr(dU)
         if ph.lagrange is not None:
             cost = cost + D * ca.mtimes(L.map(ne)(Xe, U, Pe, T), ca.DM(sch.weights))
         initial.append({n: X[i, 0] for i, n in enumerate(lay.states)})
@@ -382,14 +382,16 @@ _CACHE: OrderedDict = OrderedDict()
 CACHE_SIZE = 16
 
 
-def transcribed(problem: OptimalControlProblem, method: str, intervals) -> Transcribed:
+def transcribed(
+    problem: OptimalControlProblem, method: str, intervals, with_smoothing: bool = False
+) -> Transcribed:
     """`build`, cached: the same problem object on the same mesh reuses its solver."""
-    key = (id(problem), method, tuple(intervals))
+    key = (id(problem), method, tuple(intervals), with_smoothing)
     hit = _CACHE.get(key)
     if hit is not None and hit.problem is problem:
         _CACHE.move_to_end(key)
         return hit
-    out = build(problem, method, intervals)
+    out = build(problem, method, intervals, with_smoothing)
     _CACHE[key] = out
     while len(_CACHE) > CACHE_SIZE:
         _CACHE.popitem(last=False)

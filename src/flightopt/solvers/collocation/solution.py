@@ -25,7 +25,8 @@ class PhaseSolution:
     """Controls at the evaluation points, shape (points, controls)."""
     costate_t: np.ndarray
     costates: np.ndarray
-    """Costate estimates λ (H = L + λ·f convention) at `costate_t`, shape (n, states)."""
+    """Costate estimates λ (H = L + λ·f convention, λ(T) = ∂φ/∂x for the minimised cost;
+    for a maximised objective J that cost is −J) at `costate_t`, shape (n, states)."""
 
     @property
     def end(self) -> float:
