@@ -74,27 +74,35 @@ def bryson_max_range(gravity: float = 1.0, acceleration: float = 0.5) -> Optimal
 
 BRYSON_MAX_RANGE = bryson_max_range()
 
+MEDITCH_REFERENCES = (
+    Reference(MEDITCH_SOURCE, "propellant_used", 2 * math.sqrt(17), 10),
+    Reference(MEDITCH_SOURCE, "switch_time", 1.4154037504, 10),
+    Reference(MEDITCH_SOURCE, "final_time", 4.1641408342, 10),
+)
+
+
+def _moon_references(decimals: int) -> tuple[Reference, ...]:
+    """The moon lander's printed values, held to `decimals` of their 10."""
+    return (
+        Reference(MOON_SOURCE, "final_mass", 0.3953543640, decimals),
+        Reference(MOON_SOURCE, "switch_time", 0.2392591086, decimals),
+        Reference(MOON_SOURCE, "final_time", 1.3968080891, decimals),
+    )
+
+
 CASES: tuple[PublishedCase, ...] = (
     PublishedCase(
         "meditch_lander",
         "Meditch lander, closed form",
         MEDITCH,
-        (
-            Reference(MEDITCH_SOURCE, "propellant_used", 2 * math.sqrt(17), 10),
-            Reference(MEDITCH_SOURCE, "switch_time", 1.4154037504, 10),
-            Reference(MEDITCH_SOURCE, "final_time", 4.1641408342, 10),
-        ),
+        MEDITCH_REFERENCES,
         "meditch_lander.toml",
     ),
     PublishedCase(
         "meditch_lander_collocation",
         "Meditch lander, collocation (structure found, then refined)",
         MEDITCH,
-        (
-            Reference(MEDITCH_SOURCE, "propellant_used", 2 * math.sqrt(17), 10),
-            Reference(MEDITCH_SOURCE, "switch_time", 1.4154037504, 10),
-            Reference(MEDITCH_SOURCE, "final_time", 4.1641408342, 10),
-        ),
+        MEDITCH_REFERENCES,
         "meditch_lander.toml",
         method="collocation",
     ),
@@ -102,22 +110,14 @@ CASES: tuple[PublishedCase, ...] = (
         "moon_lander",
         "Moon lander, closed form",
         MOON_LANDER,
-        (
-            Reference(MOON_SOURCE, "final_mass", 0.3953543640, 10),
-            Reference(MOON_SOURCE, "switch_time", 0.2392591086, 10),
-            Reference(MOON_SOURCE, "final_time", 1.3968080891, 10),
-        ),
+        _moon_references(10),
         "moon_lander.toml",
     ),
     PublishedCase(
         "moon_lander_collocation",
         "Moon lander, Radau collocation (structure found, then refined)",
         MOON_LANDER,
-        (
-            Reference(MOON_SOURCE, "final_mass", 0.3953543640, 9),
-            Reference(MOON_SOURCE, "switch_time", 0.2392591086, 9),
-            Reference(MOON_SOURCE, "final_time", 1.3968080891, 9),
-        ),
+        _moon_references(9),
         "moon_lander.toml",
         method="radau",
         # The switch and landing times follow from the end conditions, which IPOPT meets

@@ -248,16 +248,10 @@ def events_of(outcome: Outcome) -> dict:
     return {f"end of {ph.name}": ph.end for ph in outcome.solution.phases[:-1]}
 
 
-def solve(problem, method: str = "hermite-simpson", **options) -> Result:
-    """Solve a general `OptimalControlProblem`; quantities ``objective``, ``final_time``."""
-    unknown = set(options) - set(OPTIONS)
-    if unknown:
-        raise TypeError(f"unknown option(s) {sorted(unknown)}; collocation takes {list(OPTIONS)}")
-    out = solve_problem(problem, method, **options)
-    if out.failure is not None:
-        return failure_result(problem.kind, method, out.failure)
+def outcome_result(kind: str, method: str, out: Outcome, quantities: dict) -> Result:
+    """The `Result` of a converged pipeline: the message says what IPOPT did and which
+    structure was found; the stats carry the first solve and the minimum-principle check."""
     sol = out.solution
-    quantities = {"objective": sol.objective, "final_time": sol.final_time}
     message = f"IPOPT: {sol.ipopt_status} in {sol.iterations} iterations"
     if out.structure:
         message += f"; structure {out.structure}"
@@ -266,12 +260,13 @@ def solve(problem, method: str = "hermite-simpson", **options) -> Result:
     stats = dict(sol.stats)
     if out.first is not None and out.first is not sol:
         stats["first_solve_iterations"] = out.first.iterations
+        stats["first_solve_objective"] = out.first.objective
     traj = trajectory(sol, events=events_of(out))
     agreement = switching_agreement(sol, traj)
     if agreement is not None:
         stats["switching_function_agreement"] = agreement
     return Result(
-        problem.kind,
+        kind,
         method,
         Status.UNVERIFIED,
         message,
@@ -280,6 +275,22 @@ def solve(problem, method: str = "hermite-simpson", **options) -> Result:
         stats=stats,
         solution=sol,
     )
+
+
+def check_options(options) -> None:
+    unknown = set(options) - set(OPTIONS)
+    if unknown:
+        raise TypeError(f"unknown option(s) {sorted(unknown)}; collocation takes {list(OPTIONS)}")
+
+
+def solve(problem, method: str = "hermite-simpson", **options) -> Result:
+    """Solve a general `OptimalControlProblem`; quantities ``objective``, ``final_time``."""
+    check_options(options)
+    out = solve_problem(problem, method, **options)
+    if out.failure is not None:
+        return failure_result(problem.kind, method, out.failure)
+    quantities = {"objective": out.solution.objective, "final_time": out.solution.final_time}
+    return outcome_result(problem.kind, method, out, quantities)
 
 
 __all__ = ["METHODS", "OPTIONS", "Outcome", "solve", "solve_problem"]
