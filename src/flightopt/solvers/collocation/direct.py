@@ -89,7 +89,14 @@ def solve_ocp(
     if scale is None:
         j0 = float(tr.cost(x0))
         scale = abs(j0) if math.isfinite(j0) and abs(j0) > 1e-8 else 1.0
-    sol = tr.solver(x0=x0, lbx=tr.lbx, ubx=tr.ubx, lbg=tr.lbg, ubg=tr.ubg, p=[scale, smoothing] if smoothing > 0 else [scale])
+    sol = tr.solver(
+        x0=x0,
+        lbx=tr.lbx,
+        ubx=tr.ubx,
+        lbg=tr.lbg,
+        ubg=tr.ubg,
+        p=[scale, smoothing] if smoothing > 0 else [scale],
+    )
     st = tr.solver.stats()
     status = st.get("return_status", "unknown")
     iterations = int(st.get("iter_count", -1))
