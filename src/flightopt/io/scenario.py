@@ -15,7 +15,13 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import FlightoptError, InvalidInputError
-from . import scenario_goddard, scenario_landing, scenario_max_range, scenario_zermelo
+from . import (
+    scenario_descent,
+    scenario_goddard,
+    scenario_landing,
+    scenario_max_range,
+    scenario_zermelo,
+)
 from ._schema import section, unknown
 
 PROBLEMS = {
@@ -23,6 +29,7 @@ PROBLEMS = {
     "zermelo": (scenario_zermelo.SCHEMA, scenario_zermelo.build),
     "goddard": (scenario_goddard.SCHEMA, scenario_goddard.build),
     "max-range": (scenario_max_range.SCHEMA, scenario_max_range.build),
+    "powered-descent": (scenario_descent.SCHEMA, scenario_descent.build),
 }
 """Problem kind → (schema, build(sections, base_dir) → problem)."""
 TOP_LEVEL = ("problem", "title")

@@ -1,6 +1,7 @@
 """Problem definitions: frozen, validated dataclasses that carry their published cases."""
 
 from ._reference import PublishedCase, Reference
+from .descent import DescentStart, LandingSite, PoweredDescent
 from .goddard import Goddard
 from .landing import Environment, InitialState, SoftLanding, Vehicle
 from .max_range import MaxRange
@@ -9,13 +10,16 @@ from .zermelo import Point, Zermelo
 
 __all__ = [
     "Constraint",
+    "DescentStart",
     "Environment",
     "Goddard",
     "InitialState",
+    "LandingSite",
     "MaxRange",
     "OptimalControlProblem",
     "Phase",
     "Point",
+    "PoweredDescent",
     "PublishedCase",
     "Reference",
     "SoftLanding",

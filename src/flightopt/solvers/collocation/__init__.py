@@ -25,6 +25,9 @@ from .solution import Solution
 from .transcription import METHODS
 
 DEFAULT_INTERVALS = 50
+REFINED_WORSE = 1e-3
+"""A refined cost worse than the first (mesh) solve's by more than this fraction is
+reported in the message: it means the structure detection missed an arc."""
 DETECTION_SMOOTHING = 1e-6
 """Control smoothing of the first solve when the structure will be refined: it keeps a
 singular arc from ringing between the bounds (which would read as a chattering
@@ -121,13 +124,16 @@ def solve_problem(
         third = solve_ocp(split2, method, meshes2, warm=second, durations=durations2)
         if not isinstance(third, Failure) and third.objective_is_no_worse(second):
             second, structure = replace(third, tolerance=tolerance), switching.describe(simpler)
-    return Outcome(
-        second,
-        None,
-        structure,
-        first,
-        f"refined: {len(second.phases)} arcs with free switching times",
-    )
+    note = f"refined: {len(second.phases)} arcs with free switching times"
+    if not second.objective_is_no_worse(first, rtol=REFINED_WORSE):
+        # The exact structure should be at least as good as its smeared mesh version:
+        # a worse one missed an arc (too short to show on the mesh).
+        note += (
+            f"; WARNING: the refined cost {second.objective:.8g} is worse than the mesh "
+            f"solution's {first.objective:.8g}: the detected structure may miss a short "
+            "arc; solve with more intervals"
+        )
+    return Outcome(second, None, structure, first, note)
 
 
 def switching_functions(solution: Solution, t_per_phase):

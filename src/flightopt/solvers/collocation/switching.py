@@ -25,7 +25,10 @@ a bang control within about 1e-9 of its bound; a smooth control that only touche
 bound (Bryson's thrust direction at its extreme) comes within 1e-3 over several points,
 which must not read as an arc."""
 MIN_BANG_POINTS = 2
-"""A bang run needs this many points; a single point on a bound is a touch."""
+"""A bang run inside the phase needs this many points; a single point on a bound there
+is a touch. At the phase's ends one point is enough: a short first burn (0.125 s of a
+powered descent) shows on one point only, and dropping it made the refined answer 6 %
+worse than the mesh solution."""
 SMEAR_POINTS = 3
 """Interior runs of at most this many collocation points between two bangs are the
 smear of one switch (a switch inside an interval shows on up to 3 points of HS)."""
@@ -66,8 +69,9 @@ def _control_switches(t, u, lo, hi, t_start, t_end):
     s = (u - lo) / (hi - lo)
     labels = np.where(s < AT_BOUND, LOWER, np.where(s > 1 - AT_BOUND, UPPER, INTERIOR))
     runs = _runs(list(labels))
-    for r in runs:
-        if r[0] != INTERIOR and r[2] - r[1] + 1 < MIN_BANG_POINTS:
+    for k, r in enumerate(runs):
+        edge = k in (0, len(runs) - 1)  # a short first or last burn is a real arc
+        if r[0] != INTERIOR and r[2] - r[1] + 1 < MIN_BANG_POINTS and not edge:
             r[0] = INTERIOR
     runs = _merge(runs)
     if all(r[0] == INTERIOR for r in runs):

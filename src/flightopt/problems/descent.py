@@ -1,0 +1,202 @@
+"""Powered descent to a soft landing at a given point, in 2-D or 3-D (beyond the seeds).
+
+The 1-D soft landing (MODELS.md §2) grown to the plane or to space: the Meshchersky point
+mass of MODELS.md §1 (y up, constant gravity g, optional vector drag
+−c e^{−βy} |v| v) flies from a given position and velocity to touch down at rest at a
+given point of the ground, y = 0, with the least propellant; the final time is free.
+The controls are the mass flow u ∈ [u_min, α] (thrust u·k) and the thrust direction.
+Along the path y ≥ 0, the mass stays above the dry mass and, optionally, the vehicle
+stays inside a glide-slope cone y ≥ tan γ · (horizontal distance to the target).
+
+Notation map: m0 = `vehicle.mass`, k = `vehicle.exhaust_velocity`,
+α = `vehicle.max_mass_flow`, u_min = `min_mass_flow`, g = `environment.gravity`,
+c = `environment.drag_coefficient`, β = `environment.drag_decay`, γ = `glide_slope_deg`.
+The field names mirror the scenario file, so that an error names the key the user
+wrote (``initial.vx``, ``vehicle.min_mass_flow``, ``constraints.glide_slope``).
+
+3-D when `initial.z` is given; z is then the second horizontal axis (x–z plane
+horizontal, as in MODELS.md §1). With the target straight below and no horizontal
+speed the problem is the 1-D soft landing (variable mass), whose optimum is free fall,
+then full thrust (Meditch 1964). Away from the vertical the optimum found is
+max–min–max (full thrust, coast, full thrust; see examples/descent_*.toml). Methods:
+collocation (``hermite-simpson``, ``radau``, ``trapezoidal``).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import ClassVar
+
+from ..errors import InvalidInputError
+from . import _validate as check
+from .landing import Environment, Vehicle
+
+
+@dataclass(frozen=True)
+class DescentStart:
+    """Position (m) and velocity (m/s) at t = 0; y up. Give z (and vz) for 3-D."""
+
+    x: float
+    y: float
+    vx: float = 0.0
+    vy: float = 0.0
+    z: float | None = None
+    vz: float | None = None
+
+    def validate(self, prefix: str = "initial") -> None:
+        check.number(f"{prefix}.x", self.x)
+        check.nonnegative(f"{prefix}.y", self.y)
+        check.number(f"{prefix}.vx", self.vx)
+        check.number(f"{prefix}.vy", self.vy)
+        if self.z is None:
+            if self.vz is not None:
+                raise InvalidInputError(
+                    f"{prefix}.vz", f"a 3-D start needs {prefix}.z as well", self.vz
+                )
+            return
+        check.number(f"{prefix}.z", self.z)
+        if self.vz is not None:
+            check.number(f"{prefix}.vz", self.vz)
+
+    @property
+    def dimension(self) -> int:
+        return 2 if self.z is None else 3
+
+    @property
+    def position(self) -> tuple[float, ...]:
+        """(x, y) or (x, y, z)."""
+        return (self.x, self.y) if self.z is None else (self.x, self.y, self.z)
+
+    @property
+    def velocity(self) -> tuple[float, ...]:
+        """(vx, vy) or (vx, vy, vz)."""
+        if self.z is None:
+            return (self.vx, self.vy)
+        return (self.vx, self.vy, 0.0 if self.vz is None else self.vz)
+
+
+@dataclass(frozen=True)
+class LandingSite:
+    """The touchdown point on the ground y = 0: x, and z in 3-D (default 0)."""
+
+    x: float = 0.0
+    z: float | None = None
+
+    def validate(self, prefix: str = "target") -> None:
+        check.number(f"{prefix}.x", self.x)
+        if self.z is not None:
+            check.number(f"{prefix}.z", self.z)
+
+
+@dataclass(frozen=True)
+class PoweredDescent:
+    """Minimum-propellant powered descent to rest at `target`, free final time."""
+
+    vehicle: Vehicle
+    initial: DescentStart
+    target: LandingSite = field(default_factory=LandingSite)
+    environment: Environment = field(default_factory=Environment)
+    min_mass_flow: float = 0.0
+    """u_min (kg/s): the engine cannot throttle below it (0: it can shut down)."""
+    glide_slope_deg: float | None = None
+    """γ (degrees above the horizontal): stay where y ≥ tan γ · distance to the target."""
+
+    kind: ClassVar[str] = "powered-descent"
+    QUANTITIES: ClassVar[dict[str, str]] = {
+        "propellant_used": "kg",
+        "final_time": "s",
+        "final_mass": "kg",
+        "ignition_time": "s",
+        "last_ignition_time": "s",
+        "burn_time": "s",
+    }
+    """The named results of a solve and their SI units. `ignition_time` is when the mass
+    flow first rises above u_min, `last_ignition_time` when the final (landing) burn
+    starts — the switch time t* of the 1-D soft landing — and `burn_time` the time spent
+    above u_min."""
+
+    def __post_init__(self) -> None:
+        self.vehicle.validate()
+        self.environment.validate()
+        self.initial.validate()
+        self.target.validate()
+        v, env = self.vehicle, self.environment
+        if v.constant_mass:
+            raise InvalidInputError(
+                "vehicle.constant_mass",
+                "is not supported by the powered descent (the mass is a state here)",
+                v.constant_mass,
+            )
+        if env.gravity_model != "constant":
+            raise InvalidInputError(
+                "environment.gravity_model",
+                'must be "constant" for the powered descent (flat ground, uniform gravity)',
+                env.gravity_model,
+            )
+        if self.initial.dimension == 2 and self.target.z is not None:
+            raise InvalidInputError(
+                "target.z", "a 3-D target needs a 3-D start (give initial.z)", self.target.z
+            )
+        u_min = check.nonnegative("vehicle.min_mass_flow", self.min_mass_flow)
+        if u_min >= v.max_mass_flow:
+            raise InvalidInputError(
+                "vehicle.min_mass_flow",
+                f"must be less than vehicle.max_mass_flow = {v.max_mass_flow:g} kg/s",
+                u_min,
+            )
+        # Full thrust must beat the weight at least once the tanks are empty: otherwise
+        # no burn can ever slow the descent. (Below the weight only at the start is
+        # fine: the burn lightens the vehicle until it decelerates.)
+        empty_weight = env.gravity * v.dry_mass
+        if v.max_thrust <= empty_weight:
+            raise InvalidInputError(
+                "vehicle.max_mass_flow",
+                f"full thrust α·k = {v.max_thrust:g} N does not exceed the weight of the "
+                f"empty vehicle g·dry_mass = {empty_weight:g} N (thrust-to-weight <= 1 "
+                "even with no propellant left): it can never stop falling",
+                v.max_mass_flow,
+            )
+        if self.horizontal_distance == 0 and self.initial.y == 0:
+            raise InvalidInputError(
+                "target", "is the start point, on the ground: there is nothing to fly", self.target
+            )
+        if self.glide_slope_deg is not None:
+            gamma = check.number("constraints.glide_slope", self.glide_slope_deg)
+            if not 0 < gamma < 90:
+                raise InvalidInputError(
+                    "constraints.glide_slope", "must lie strictly between 0 and 90 degrees", gamma
+                )
+            floor = self.glide_slope_height(self.horizontal_distance)
+            if self.initial.y < floor:
+                raise InvalidInputError(
+                    "constraints.glide_slope",
+                    f"the start is outside the cone: at {self.horizontal_distance:g} m from "
+                    f"the target the cone's floor is y = {floor:g} m, the start is at "
+                    f"y = {self.initial.y:g} m",
+                    gamma,
+                )
+
+    @property
+    def dimension(self) -> int:
+        """2 (x, y) or 3 (x, y, z)."""
+        return self.initial.dimension
+
+    @property
+    def target_position(self) -> tuple[float, ...]:
+        """(x, 0) or (x, 0, z)."""
+        if self.dimension == 2:
+            return (self.target.x, 0.0)
+        return (self.target.x, 0.0, 0.0 if self.target.z is None else self.target.z)
+
+    @property
+    def horizontal_distance(self) -> float:
+        """Distance (m) from the start's ground track to the target."""
+        dx = self.initial.x - self.target.x
+        if self.dimension == 2:
+            return abs(dx)
+        return math.hypot(dx, self.initial.z - self.target_position[2])
+
+    def glide_slope_height(self, distance):
+        """The cone's floor tan γ · distance (m) at a horizontal `distance` from the target."""
+        return math.tan(math.radians(self.glide_slope_deg)) * distance
