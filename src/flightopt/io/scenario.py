@@ -16,6 +16,7 @@ from typing import Any
 
 from ..errors import FlightoptError, InvalidInputError
 from . import (
+    scenario_aircraft,
     scenario_descent,
     scenario_goddard,
     scenario_landing,
@@ -30,6 +31,7 @@ PROBLEMS = {
     "goddard": (scenario_goddard.SCHEMA, scenario_goddard.build),
     "max-range": (scenario_max_range.SCHEMA, scenario_max_range.build),
     "powered-descent": (scenario_descent.SCHEMA, scenario_descent.build),
+    "aircraft-climb": (scenario_aircraft.SCHEMA, scenario_aircraft.build),
 }
 """Problem kind → (schema, build(sections, base_dir) → problem)."""
 TOP_LEVEL = ("problem", "title")

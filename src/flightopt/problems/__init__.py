@@ -1,6 +1,7 @@
 """Problem definitions: frozen, validated dataclasses that carry their published cases."""
 
 from ._reference import PublishedCase, Reference
+from .aircraft import Aircraft, AircraftClimb, FlightState
 from .descent import DescentStart, LandingSite, PoweredDescent
 from .goddard import Goddard
 from .landing import Environment, InitialState, SoftLanding, Vehicle
@@ -9,9 +10,12 @@ from .ocp import Constraint, OptimalControlProblem, Phase
 from .zermelo import Point, Zermelo
 
 __all__ = [
+    "Aircraft",
+    "AircraftClimb",
     "Constraint",
     "DescentStart",
     "Environment",
+    "FlightState",
     "Goddard",
     "InitialState",
     "LandingSite",

@@ -16,6 +16,7 @@ from . import collocation
 from .closed_form import landing as landing_closed_form
 from .closed_form import max_range as max_range_closed_form
 from .closed_form import zermelo as zermelo_closed_form
+from .collocation.formulations import aircraft as aircraft_collocation
 from .collocation.formulations import descent as descent_collocation
 from .collocation.formulations import goddard as goddard_collocation
 from .collocation.formulations import landing as landing_collocation
@@ -78,6 +79,7 @@ METHODS: dict[str, tuple[Method, ...]] = {
     ),
     "goddard": _collocation_methods(goddard_collocation),
     "powered-descent": _collocation_methods(descent_collocation),
+    "aircraft-climb": _collocation_methods(aircraft_collocation),
     "max-range": (
         Method("closed-form", max_range_closed_form.solve, max_range_closed_form.applies),
         *_collocation_methods(max_range_collocation),
