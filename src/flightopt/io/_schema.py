@@ -65,10 +65,10 @@ def section(name: str, given: Any, keys: dict[str, Key] | Variant) -> dict[str, 
         keys = keys.keys_for(name, given)
     for key in given:
         if key not in keys:
-            raise unknown(f"{name}.{key}", list(keys))
+            raise unknown(f"{name}.{key}" if name else key, list(keys))
     values = {}
     for key, spec in keys.items():
-        dotted = f"{name}.{key}"
+        dotted = f"{name}.{key}" if name else key  # "" holds top-level keys
         if key not in given:
             if spec.default is REQUIRED:
                 unit = f" ({spec.unit})" if spec.unit else ""
@@ -86,6 +86,9 @@ def section(name: str, given: Any, keys: dict[str, Key] | Variant) -> dict[str, 
         values[key] = value
     return values
 
+
+TOP = ""
+"""The schema entry of a problem's top-level keys (beside `problem` and `title`)."""
 
 SOLVER: dict[str, Key] = {
     "method": Key("auto"),

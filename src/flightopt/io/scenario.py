@@ -23,7 +23,7 @@ from . import (
     scenario_max_range,
     scenario_zermelo,
 )
-from ._schema import section, unknown
+from ._schema import TOP, section, unknown
 
 PROBLEMS = {
     "soft-landing": (scenario_landing.SCHEMA, scenario_landing.build),
@@ -63,13 +63,20 @@ def from_dict(document: dict[str, Any], base_dir: Path | None = None) -> Scenari
         rule = "required" if kind is None else "unknown problem"
         raise InvalidInputError("problem", f"{rule}; one of {kinds}", kind)
     schema, build = PROBLEMS[kind]
+    top = schema.get(TOP, {})
     for key in document:
-        if key not in TOP_LEVEL and key not in schema:
-            raise unknown(key, [*TOP_LEVEL, *schema])
+        if key not in TOP_LEVEL and key not in top and (key == TOP or key not in schema):
+            raise unknown(key, [*TOP_LEVEL, *top, *(k for k in schema if k != TOP)])
     title = document.get("title", "")
     if not isinstance(title, str):
         raise InvalidInputError("title", "must be a string", title)
-    sections = {name: section(name, document.get(name), keys) for name, keys in schema.items()}
+    sections = {
+        name: section(name, document.get(name), keys)
+        for name, keys in schema.items()
+        if name != TOP
+    }
+    if top:
+        sections[TOP] = section(TOP, {k: document[k] for k in top if k in document}, top)
     solver = sections.pop("solver")
     method = solver["method"]
     if not isinstance(method, str):

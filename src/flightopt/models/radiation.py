@@ -44,7 +44,7 @@ def projection(d_rho, d_phi, nu):
 
 
 def spiral_constant(d_rho, d_phi, nu, duration):
-    """C = |Δρ cos ν − Δφ sin ν| / T (paper eq. 3.4)."""
+    """C = |Δρ cos ν − Δφ sin ν| / T (paper eq. 3.6)."""
     return np.abs(projection(d_rho, d_phi, nu)) / duration
 
 
