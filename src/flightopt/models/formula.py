@@ -8,12 +8,9 @@ Used for path formulas in p (seed 003 §4) and radiation patterns in β (seed 00
 
 from __future__ import annotations
 
-import ast
-
 import casadi
 
-from ..errors import InvalidInputError
-from .wind_expression import _CONSTANTS, _FUNCTIONS, MAX_LENGTH, _syntax_rule
+from .wind_expression import _CONSTANTS, _FUNCTIONS, syntax_tree, translate
 from .wind_expression import _Translator as _WindTranslator
 
 
@@ -38,24 +35,6 @@ def parse(text: object, key: str, symbols: dict[str, casadi.SX], example: str) -
     Raises `InvalidInputError(key, rule, text)` for anything that is not such a formula;
     `example` is shown when the text is empty (e.g. "'10*cos(pi*p)'").
     """
-    names = " and ".join(symbols)
-    if isinstance(text, int | float) and not isinstance(text, bool):
-        text = repr(float(text))
-    if not isinstance(text, str):
-        raise InvalidInputError(key, f"must be a formula in {names} (a string) or a number", text)
-    if not text.strip():
-        raise InvalidInputError(key, f"must be a formula in {names}, e.g. {example}", text)
-    if len(text) > MAX_LENGTH:
-        raise InvalidInputError(
-            key, f"a formula may have at most {MAX_LENGTH} characters, this one has {len(text)}"
-        )
-    try:
-        tree = ast.parse(text.strip(), mode="eval")
-    except SyntaxError as exc:
-        raise InvalidInputError(key, _syntax_rule(text.strip(), exc), text) from None
-    except (ValueError, RecursionError, MemoryError):
-        raise InvalidInputError(key, "is not a valid formula", text) from None
-    try:
-        return _Translator(key, text.strip(), symbols).translate(tree.body)
-    except RecursionError:
-        raise InvalidInputError(key, "is nested too deeply", text) from None
+    kind = "in " + " and ".join(symbols)
+    text, tree = syntax_tree(text, key, kind, example)
+    return translate(_Translator, key, text, tree, symbols)

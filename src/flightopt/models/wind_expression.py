@@ -216,31 +216,45 @@ class _Translator:
         return build(*[self.translate(arg) for arg in node.args])
 
 
-def parse(text: object, key: str, symbols: dict[str, casadi.SX]) -> tuple[casadi.SX, bool]:
-    """The SX expression of formula `text` in `symbols` (x, y, t) and whether it mentions t.
+def syntax_tree(text: object, key: str, kind: str, example: str) -> tuple[str, ast.AST]:
+    """The stripped text of a formula and its syntax tree, or `InvalidInputError(key, …)`.
 
-    Raises `InvalidInputError(key, rule, text)` for anything that is not a formula.
+    `kind` completes "must be a formula …" in messages ("in x, y and t"); `example` is
+    shown for an empty formula. Shared by every formula flightopt reads.
     """
     if isinstance(text, int | float) and not isinstance(text, bool):
         text = repr(float(text))
     if not isinstance(text, str):
         raise InvalidInputError(key, "must be a formula (a string) or a number", text)
     if not text.strip():
-        raise InvalidInputError(key, "must be a formula in x, y and t, e.g. '-0.5*y'", text)
+        raise InvalidInputError(key, f"must be a formula {kind}, e.g. {example}", text)
     if len(text) > MAX_LENGTH:
         raise InvalidInputError(
             key, f"a formula may have at most {MAX_LENGTH} characters, this one has {len(text)}"
         )
     try:
-        tree = ast.parse(text.strip(), mode="eval")
+        return text.strip(), ast.parse(text.strip(), mode="eval")
     except SyntaxError as exc:
         raise InvalidInputError(key, _syntax_rule(text.strip(), exc), text) from None
     except (ValueError, RecursionError, MemoryError):  # NUL bytes; nesting the parser refuses
         raise InvalidInputError(key, "is not a valid formula", text) from None
+
+
+def translate(translator, key: str, text: str, tree: ast.AST, symbols) -> casadi.SX:
+    """`tree` in SX by `translator` (a `_Translator` class), refusing deep nesting."""
     try:
-        expression = _Translator(key, text.strip(), symbols).translate(tree.body)
+        return translator(key, text, symbols).translate(tree.body)
     except RecursionError:
         raise InvalidInputError(key, "is nested too deeply", text) from None
+
+
+def parse(text: object, key: str, symbols: dict[str, casadi.SX]) -> tuple[casadi.SX, bool]:
+    """The SX expression of formula `text` in `symbols` (x, y, t) and whether it mentions t.
+
+    Raises `InvalidInputError(key, rule, text)` for anything that is not a formula.
+    """
+    text, tree = syntax_tree(text, key, "in x, y and t", "'-0.5*y'")
+    expression = translate(_Translator, key, text, tree, symbols)
     uses_t = any(isinstance(n, ast.Name) and n.id == "t" for n in ast.walk(tree))
     return expression, uses_t
 
