@@ -82,3 +82,12 @@ def test_closed_form_and_collocation_agree(problem):
     r = flightopt.solve(problem, "radau", intervals=100)
     for q in ("switch_time", "final_time", "propellant_used"):
         assert r[q] == pytest.approx(exact[q], abs=1e-9)
+
+
+def test_goddard_scenario_errors_name_the_rocket_key(tmp_path):
+    from flightopt.errors import InvalidInputError
+    from flightopt.io.scenario import loads
+
+    with pytest.raises(InvalidInputError) as info:
+        loads('problem = "goddard"\n[rocket]\nmax_thrust = 0.5\n')
+    assert str(info.value).startswith("rocket.max_thrust: must exceed the initial weight")

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from typing import Any
 
+from ..errors import InvalidInputError
 from ..problems.goddard import Goddard
 from ._schema import SOLVER, Key
 
@@ -32,4 +33,7 @@ SCHEMA: dict[str, dict[str, Key]] = {
 
 
 def build(sections: dict[str, dict[str, Any]], base_dir=None) -> Goddard:
-    return Goddard(**sections["rocket"])
+    try:
+        return Goddard(**sections["rocket"])
+    except InvalidInputError as exc:  # the dataclass names its field; the file has [rocket]
+        raise InvalidInputError(f"rocket.{exc.key}", exc.rule, exc.value) from None
