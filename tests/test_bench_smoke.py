@@ -34,3 +34,14 @@ def test_zermelo_benchmark_quick_run():
     closed = next(line for line in out.stdout.splitlines() if "closed form (batch)" in line)
     assert closed.split()[-1] == "0"  # no failure of the closed form
     assert "shooting on a smooth non-linear field" in out.stdout
+
+
+def test_evasion_benchmark_quick_run_agrees_with_solving():
+    out = subprocess.run(
+        [sys.executable, str(ROOT / "bench" / "evasion.py"), "--quick"],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert out.returncode == 0, out.stderr
+    assert "0 disagree" in out.stdout and "0 failures" in out.stdout

@@ -14,9 +14,12 @@ from dataclasses import dataclass
 
 from .api import solve
 from .problems._reference import PublishedCase
+from .problems.evasion_cases import CASES as EVASION_CASES
+from .problems.evasion_path_cases import CASES as EVASION_PATH_CASES
 from .problems.landing_cases import CASES as LANDING_CASES
 from .problems.ocp_cases import CASES as OCP_CASES
 from .problems.zermelo_cases import CASES as ZERMELO_CASES
+from .result import Status
 from .verification.landing import simulate
 
 
@@ -92,7 +95,10 @@ def _case_rows(case: PublishedCase, evidence) -> list[Row]:
     units = getattr(case.problem, "QUANTITIES", {})
     rows = []
     for ref in case.references:
-        computed = result.quantities.get(ref.quantity) if result.success else None
+        # An infeasible answer still carries the numbers of its verdict (the bound a
+        # published "no solution" is decided by).
+        readable = result.success or result.status is Status.INFEASIBLE
+        computed = result.quantities.get(ref.quantity) if readable else None
         corrected = None
         note = ""
         if computed is None:
@@ -137,8 +143,27 @@ def rows() -> list[Row]:
         out.extend(_case_rows(case, _zermelo_evidence))
     for case in OCP_CASES:
         out.extend(_case_rows(case, _no_evidence))
+    for case in EVASION_CASES:
+        out.extend(_case_rows(case, _evasion_evidence))
+    for case in EVASION_PATH_CASES:
+        out.extend(_case_rows(case, _no_evidence))
     return out
 
 
 def _no_evidence(case: PublishedCase) -> str:
     return ""
+
+
+def _evasion_evidence(case: PublishedCase) -> str:
+    """The constant-speed path re-flown: its risk R = C²T fixes C independently."""
+    import math
+
+    from .verification import verify
+
+    result = solve(case.problem, case.method)
+    check = verify(case.problem, result)
+    risk = result["risk"]
+    return (
+        f"the path re-flown (miss {check.errors.get('miss_distance', math.nan):.1g} m) has risk "
+        f"{risk:.7f} = C²T, so C = sqrt(R/T) = {math.sqrt(risk / case.problem.duration):.6f}"
+    )

@@ -55,6 +55,11 @@ def result_to_dict(result: Result, problem: Any = None) -> dict[str, Any]:
         }
     )
     out["stats"] = dict(result.stats)
+    # Structured answers that are not one number (seed 003 §4: the admissible ν
+    # intervals as [low, high] pairs) sit beside the quantities.
+    for name in ("admissible_nu_deg",):
+        if name in result.stats:
+            out[name] = result.stats[name]
     if problem is not None and dataclasses.is_dataclass(problem):
         out["parameters"] = {
             f.name: _fields(getattr(problem, f.name)) for f in dataclasses.fields(problem)

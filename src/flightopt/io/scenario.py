@@ -18,6 +18,7 @@ from ..errors import FlightoptError, InvalidInputError
 from . import (
     scenario_aircraft,
     scenario_descent,
+    scenario_evasion,
     scenario_goddard,
     scenario_landing,
     scenario_max_range,
@@ -32,6 +33,7 @@ PROBLEMS = {
     "max-range": (scenario_max_range.SCHEMA, scenario_max_range.build),
     "powered-descent": (scenario_descent.SCHEMA, scenario_descent.build),
     "aircraft-climb": (scenario_aircraft.SCHEMA, scenario_aircraft.build),
+    "evasion": (scenario_evasion.SCHEMA, scenario_evasion.build),
 }
 """Problem kind → (schema, build(sections, base_dir) → problem)."""
 TOP_LEVEL = ("problem", "title")

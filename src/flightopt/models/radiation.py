@@ -74,3 +74,27 @@ def windings(phi_a, phi_b, d_rho, nu, extra: int = 2):
     first = math.ceil((center - math.pi - phi_b) / (2 * math.pi))
     last = math.floor((center + math.pi - phi_b) / (2 * math.pi))
     return [(k, phi_b + 2 * math.pi * k) for k in range(first - extra, last + extra + 1)]
+
+
+DEGENERATE_PATTERN = "cos(nu + beta)**2"
+"""The paper's pattern (eq. 2.4), as a formula in beta and nu."""
+
+
+def pattern_from_formula(text: object, nu: float, key: str = "pattern.G"):
+    """G(β) from a formula in `beta` and `nu` (ν fixed to `nu`), parsed safely
+    (`models.formula`). The returned function takes floats, arrays or CasADi symbols."""
+    import casadi
+
+    from . import formula
+
+    beta = casadi.SX.sym("beta")
+    expr = formula.parse(text, key, {"beta": beta, "nu": casadi.SX(nu)}, f"'{DEGENERATE_PATTERN}'")
+    function = casadi.Function("pattern", [beta], [expr])
+
+    def G(b):
+        if type(b).__module__.startswith("casadi"):
+            return function(b)
+        value = np.asarray(function(np.atleast_1d(np.asarray(b, float))[None, :]).full()).ravel()
+        return float(value[0]) if np.ndim(b) == 0 else value
+
+    return G

@@ -3,6 +3,8 @@
 from ._reference import PublishedCase, Reference
 from .aircraft import Aircraft, AircraftClimb, FlightState
 from .descent import DescentStart, LandingSite, PoweredDescent
+from .evasion import Evasion
+from .evasion_path import FormulaPath, PolarFormulaPath, TablePath
 from .goddard import Goddard
 from .landing import Environment, InitialState, SoftLanding, Vehicle
 from .max_range import MaxRange
@@ -15,7 +17,9 @@ __all__ = [
     "Constraint",
     "DescentStart",
     "Environment",
+    "Evasion",
     "FlightState",
+    "FormulaPath",
     "Goddard",
     "InitialState",
     "LandingSite",
@@ -23,10 +27,12 @@ __all__ = [
     "OptimalControlProblem",
     "Phase",
     "Point",
+    "PolarFormulaPath",
     "PoweredDescent",
     "PublishedCase",
     "Reference",
     "SoftLanding",
+    "TablePath",
     "Vehicle",
     "Zermelo",
 ]

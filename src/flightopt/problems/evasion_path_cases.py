@@ -71,12 +71,21 @@ class SpeedOnPathCase:
     kind: ClassVar[str] = "evasion"
 
 
+def _speed_on_path(path: GivenPath, nu: float, duration: float):
+    """The `Evasion` problem of flying `path` (its ends are A and B)."""
+    from .evasion import Evasion
+    from .zermelo import Point
+
+    (xa, ya), (xb, yb) = (tuple(map(float, path.position(p))) for p in (0.0, 1.0))
+    return Evasion(Point(xa, ya), Point(xb, yb), duration, nu, mode="speed-on-path", path=path)
+
+
 CASES: tuple[PublishedCase, ...] = (
     PublishedCase(
         "galyaev2022_fig4_admissible_nu",
         "speed on a given path: the admissible ν of a path with β ∈ [1.938°, 125.43°]; "
         "ν = 125° as in Fig. 5",
-        SpeedOnPathCase(example_path(), math.radians(FIG5_NU_DEG), 10.0),
+        _speed_on_path(example_path(), math.radians(FIG5_NU_DEG), 10.0),
         (
             Reference(SOURCE, "beta_min_deg", BETA_MIN_DEG, 3),
             Reference(SOURCE, "beta_max_deg", BETA_MAX_DEG, 2),

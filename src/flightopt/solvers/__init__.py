@@ -13,11 +13,13 @@ from dataclasses import dataclass
 from ..errors import InvalidInputError, UnknownMethodError
 from ..result import Result
 from . import collocation
+from .closed_form import evasion as evasion_closed_form
 from .closed_form import landing as landing_closed_form
 from .closed_form import max_range as max_range_closed_form
 from .closed_form import zermelo as zermelo_closed_form
 from .collocation.formulations import aircraft as aircraft_collocation
 from .collocation.formulations import descent as descent_collocation
+from .collocation.formulations import evasion as evasion_collocation
 from .collocation.formulations import goddard as goddard_collocation
 from .collocation.formulations import landing as landing_collocation
 from .collocation.formulations import max_range as max_range_collocation
@@ -67,6 +69,11 @@ def _collocation_methods(formulation=None) -> tuple[Method, ...]:
     )
 
 
+def _evasion_general(transcription: str):
+    """Seed 003's general functional: one collocation per candidate winding."""
+    return lambda problem, **options: evasion_collocation.solve(problem, transcription, options)
+
+
 METHODS: dict[str, tuple[Method, ...]] = {
     "soft-landing": (
         Method("closed-form", landing_closed_form.solve, landing_closed_form.applies),
@@ -83,6 +90,13 @@ METHODS: dict[str, tuple[Method, ...]] = {
     "max-range": (
         Method("closed-form", max_range_closed_form.solve, max_range_closed_form.applies),
         *_collocation_methods(max_range_collocation),
+    ),
+    "evasion": (
+        Method("closed-form", evasion_closed_form.solve, evasion_closed_form.applies),
+        *(
+            Method(name, _evasion_general(tr), evasion_collocation.applies, collocation.OPTIONS)
+            for name, tr in TRANSCRIPTIONS
+        ),
     ),
     "ocp": _collocation_methods(),
 }

@@ -3,12 +3,15 @@
 from __future__ import annotations
 
 from ..result import Result, Verification
-from . import landing, max_range, ocp, zermelo
+from . import evasion, evasion_path, landing, max_range, ocp, zermelo
 
 VERIFIERS = {
     "soft-landing": landing.verify,
     "zermelo": zermelo.verify,
     "max-range": max_range.verify,
+    "evasion": lambda problem, result: (
+        evasion_path.verify if problem.mode == "speed-on-path" else evasion.verify
+    )(problem, result),
 }
 
 
