@@ -127,3 +127,21 @@ def test_figure_plots_the_solution_arrays():
         assert (line.get_ydata() == traj[name]).all()
         switch = ax.get_lines()[1]  # the dashed marker of t*
         assert switch.get_xdata()[0] == result["switch_time"]
+
+
+def test_region_command_writes_the_figure_and_the_grid(tmp_path, capsys):
+    """`flightopt region`: the grid it writes is the existence test of Lemma 10."""
+    import numpy as np
+
+    from flightopt.solvers.closed_form.evasion_region import exists
+
+    png, csv = tmp_path / "region.png", tmp_path / "region.csv"
+    assert (
+        main(["region", "--nu-deg", "35", "--points", "40", "-o", str(png), "--csv", str(csv)]) == 0
+    )
+    assert png.stat().st_size > 0
+    data = np.loadtxt(csv, delimiter=",", skiprows=1)
+    assert data.shape == (1600, 3)
+    assert np.array_equal(data[:, 2].astype(bool), exists(np.radians(35.0), data[:, 0], data[:, 1]))
+    assert "a path exists for" in capsys.readouterr().out
+    assert main(["region", "--nu-deg", "nan", "-o", str(png)]) == 2

@@ -38,6 +38,14 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument("--json", action="store_true", help="print one JSON object")
     s.add_argument("--plot", metavar="PNG", help="write a figure of the trajectory")
     s.add_argument("--path", metavar="CSV", help="write the trajectory samples as CSV")
+    g = sub.add_parser(
+        "region", help="the existence region of the constant-speed evasion problem (seed 003)"
+    )
+    g.add_argument("--nu-deg", type=float, required=True, help="pattern offset ν in degrees")
+    g.add_argument("--max-ratio", type=float, default=4.0, help="largest r_B/r_A (default 4)")
+    g.add_argument("--points", type=int, default=400, help="grid points per axis (default 400)")
+    g.add_argument("-o", "--output", metavar="PNG", required=True, help="write the figure")
+    g.add_argument("--csv", metavar="CSV", help="also write the grid: ratio, dphi, exists")
     r = sub.add_parser("reproduce", help="recompute every published value")
     r.add_argument("--json", action="store_true", help="print a JSON list of rows")
     return p
@@ -113,10 +121,43 @@ def _reproduce(args) -> int:
     return 1 if any(r.verdict == "mismatch" for r in table) else 0
 
 
+def _region(args) -> int:
+    import math
+
+    import numpy as np
+
+    from .solvers.closed_form.evasion_region import exists
+
+    if not (math.isfinite(args.nu_deg) and math.isfinite(args.max_ratio) and args.max_ratio > 0):
+        raise FlightoptError("region: --nu-deg must be finite and --max-ratio > 0")
+    if not 10 <= args.points <= 4000:
+        raise FlightoptError("region: --points must be from 10 to 4000")
+    nu = math.radians(args.nu_deg)
+    ratio = np.linspace(args.max_ratio / args.points, args.max_ratio, args.points)
+    # The working region around φ0 = ln(ratio)·ctg ν is about 2π wide; show [−π, π].
+    dphi = np.linspace(-math.pi, math.pi, args.points)
+    grid = exists(nu, ratio[None, :], dphi[:, None])
+    from .plotting import region_figure
+
+    _write_figure(region_figure(nu, ratio, dphi, grid), args.output)
+    if args.csv:
+        R, P = np.meshgrid(ratio, dphi)
+        rows = ["ratio,dphi,exists"] + [
+            f"{a!r},{b!r},{int(c)}"
+            for a, b, c in zip(R.ravel(), P.ravel(), grid.ravel(), strict=True)
+        ]
+        _write_text("\n".join(rows) + "\n", args.csv, "--csv")
+    share = float(np.mean(grid))
+    print(f"existence region for ν = {args.nu_deg:g}°: a path exists for {share:.1%} of the grid")
+    print(f"figure written to {args.output}" + (f", grid to {args.csv}" if args.csv else ""))
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     try:
-        return {"solve": _solve, "reproduce": _reproduce}[args.command](args)
+        commands = {"solve": _solve, "reproduce": _reproduce, "region": _region}
+        return commands[args.command](args)
     except FlightoptError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT

@@ -6,6 +6,7 @@ from __future__ import annotations
 from matplotlib.figure import Figure
 
 from ..result import Result
+from .evasion import region_figure
 from .landing import landing_figure
 from .trajectory import trajectory_figure
 from .zermelo import zermelo_figure
@@ -23,4 +24,4 @@ def figure(result: Result, problem, title: str = "") -> Figure:
     return trajectory_figure(result, title)
 
 
-__all__ = ["figure", "landing_figure", "trajectory_figure", "zermelo_figure"]
+__all__ = ["figure", "landing_figure", "region_figure", "trajectory_figure", "zermelo_figure"]
