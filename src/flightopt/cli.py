@@ -143,7 +143,7 @@ def _region(args) -> int:
     if args.csv:
         R, P = np.meshgrid(ratio, dphi)
         rows = ["ratio,dphi,exists"] + [
-            f"{a!r},{b!r},{int(c)}"
+            f"{float(a)!r},{float(b)!r},{int(c)}"
             for a, b, c in zip(R.ravel(), P.ravel(), grid.ravel(), strict=True)
         ]
         _write_text("\n".join(rows) + "\n", args.csv, "--csv")
