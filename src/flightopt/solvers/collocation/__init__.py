@@ -59,12 +59,6 @@ class Outcome:
     first: Solution | None
     note: str
 
-    @property
-    def switch_times(self) -> list[float]:
-        if self.solution is None:
-            return []
-        return [ph.end for ph in self.solution.phases[:-1]]
-
 
 def _as_solution(guess):
     if guess is None or isinstance(guess, Solution):

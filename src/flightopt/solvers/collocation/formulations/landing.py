@@ -101,8 +101,3 @@ def infeasibility(p: SoftLanding) -> str | None:
 
     answer = shooting.solve(p)
     return answer.message if answer.status is Status.INFEASIBLE else None
-
-
-def seeds_structure(result) -> bool:
-    """Whether a collocation answer is free fall then full thrust (the seeds' assumption)."""
-    return "switch_time" in result.quantities
