@@ -530,3 +530,27 @@ def test_applies_only_to_constant_speed():
     assert es.applies(paper(12.0)) is None
     other = Evasion(A, B, T, 0.2, mode="speed-on-path", path=object())
     assert "constant-speed" in es.applies(other)
+
+
+def test_evasion_figure_draws_every_winding_and_the_path_found():
+    """The figure's data: one spiral per candidate winding, the path found as solved,
+    and F(z) with its root at the solution's z (the paper's Figs. 6 and 8)."""
+    import numpy as np
+
+    import flightopt
+    from flightopt.io.scenario import load
+    from flightopt.plotting import evasion_figure
+    from flightopt.solvers.closed_form.evasion_speed import candidates
+
+    scenario = load("examples/evasion_paper.toml")
+    result = flightopt.solve(scenario.problem)
+    fig = evasion_figure(result, scenario.problem)
+    plane, _, fz = fig.axes
+    labels = [line.get_label() for line in plane.get_lines()]
+    assert sum(label.startswith("spiral k = ") for label in labels) == len(
+        candidates(scenario.problem)
+    )
+    found = plane.get_lines()[labels.index("path found")]
+    assert np.array_equal(found.get_xdata(), result.trajectory["x"])
+    root = fz.get_lines()[1]
+    assert root.get_xdata()[0] == result["z_deg"]

@@ -6,7 +6,7 @@ from __future__ import annotations
 from matplotlib.figure import Figure
 
 from ..result import Result
-from .evasion import region_figure
+from .evasion import evasion_figure, region_figure
 from .landing import landing_figure
 from .trajectory import trajectory_figure
 from .zermelo import zermelo_figure
@@ -17,6 +17,8 @@ def figure(result: Result, problem, title: str = "") -> Figure:
     answer shows its states, controls, costates and switching functions."""
     if result.solution is not None:
         return trajectory_figure(result, title)
+    if result.problem == "evasion":
+        return evasion_figure(result, problem, title)
     if result.problem == "soft-landing":
         return landing_figure(result, title)
     if result.problem == "zermelo":
@@ -24,4 +26,11 @@ def figure(result: Result, problem, title: str = "") -> Figure:
     return trajectory_figure(result, title)
 
 
-__all__ = ["figure", "landing_figure", "region_figure", "trajectory_figure", "zermelo_figure"]
+__all__ = [
+    "evasion_figure",
+    "figure",
+    "landing_figure",
+    "region_figure",
+    "trajectory_figure",
+    "zermelo_figure",
+]
