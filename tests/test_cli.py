@@ -145,3 +145,15 @@ def test_region_command_writes_the_figure_and_the_grid(tmp_path, capsys):
     assert np.array_equal(data[:, 2].astype(bool), exists(np.radians(35.0), data[:, 0], data[:, 1]))
     assert "a path exists for" in capsys.readouterr().out
     assert main(["region", "--nu-deg", "nan", "-o", str(png)]) == 2
+
+
+def test_evasion_outputs_list_the_windings_and_the_admissible_nu(capsys):
+    assert main(["solve", "examples/evasion_paper.toml", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert [c["k"] for c in out["candidates"]] == [-1, 0, 1, 2, 3]
+    assert {"risk", "spiral_risk", "C", "target_angle", "speed", "z_deg"} <= set(out)
+    assert main(["solve", "examples/evasion_path.toml", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["admissible_nu_deg"] == [[88.062, 144.57], [268.062, 324.57]]
+    assert main(["solve", "examples/evasion_paper.toml"]) == 0
+    assert "winding k =   1: φ_B =     8.1757" in capsys.readouterr().out

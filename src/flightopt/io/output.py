@@ -55,9 +55,9 @@ def result_to_dict(result: Result, problem: Any = None) -> dict[str, Any]:
         }
     )
     out["stats"] = dict(result.stats)
-    # Structured answers that are not one number (seed 003 §4: the admissible ν
-    # intervals as [low, high] pairs) sit beside the quantities.
-    for name in ("admissible_nu_deg",):
+    # Structured answers that are not one number (seed 003: the admissible ν intervals
+    # as [low, high] pairs, the windings considered) sit beside the quantities.
+    for name in ("admissible_nu_deg", "candidates"):
         if name in result.stats:
             out[name] = result.stats[name]
     if problem is not None and dataclasses.is_dataclass(problem):

@@ -34,6 +34,15 @@ def result_summary(result: Result, problem: Any = None, title: str = "") -> str:
         if name in result.quantities:
             label = LABELS.get(result.problem, {}).get(name, name.replace("_", " "))
             lines.append(f"  {label:<20} {result.quantities[name]:>14.6f} {units.get(name, '')}")
+    for c in result.stats.get("candidates", ()):
+        verdict = f"V0 = {c['speed']:.6g}" if c["exists"] else "no constant-speed path"
+        lines.append(
+            f"  winding k = {c['k']:>3}: φ_B = {c['target_angle']:10.4f}, projection "
+            f"{c['projection']:.4f}, risk {c['risk']:.6g}: {verdict}"
+        )
+    if "admissible_nu_deg" in result.stats:
+        spans = ", ".join(f"({a:g}°, {b:g}°)" for a, b in result.stats["admissible_nu_deg"])
+        lines.append(f"  admissible ν: {spans} (+ multiples of 360°)")
     v = result.verification
     if v is not None:
         lines.append(f"  verification: {'passed' if v.passed else 'FAILED'} ({v.method})")
