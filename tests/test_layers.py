@@ -99,3 +99,14 @@ def test_import_flightopt_does_not_load_matplotlib():
     code = "import sys, flightopt; print('matplotlib' in sys.modules)"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"
+
+
+def test_import_flightopt_does_not_load_casadi():
+    """CasADi costs about 0.1 s to import: the closed forms and the CLI's start-up do not
+    need it, so it is loaded only when a collocation or a formula is built."""
+    import subprocess
+    import sys
+
+    code = "import sys, flightopt; print('casadi' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False"

@@ -35,7 +35,6 @@ from scipy.interpolate import CubicSpline
 from scipy.optimize import brentq, minimize_scalar
 
 from ..errors import InvalidInputError
-from ..models.path_expression import CurveFormulas
 
 MIN_POINTS = 4
 """Fewest table points: the not-a-knot cubic spline needs four (with three it is one
@@ -63,6 +62,14 @@ is unambiguous, and the path in the (ρ, φ) plane is resolved in steps of at mo
 
 MAX_NODES = 2**18
 """Grid nodes at most; a path that needs more turns too fast about the sensor."""
+
+
+def _curve_formulas():
+    """`models.path_expression.CurveFormulas`, imported when a formula path is built:
+    it needs CasADi, which `import flightopt` should not load."""
+    from ..models.path_expression import CurveFormulas
+
+    return CurveFormulas
 
 
 class GivenPath(Protocol):
@@ -167,7 +174,7 @@ class FormulaPath(_Curve):
 
     def __post_init__(self) -> None:
         names = (f"{self.key}.x", f"{self.key}.y")
-        object.__setattr__(self, "_curve", CurveFormulas(self.x, self.y, names))
+        object.__setattr__(self, "_curve", _curve_formulas()(self.x, self.y, names))
         self._check(names)
 
     def evaluate(self, p):
@@ -192,10 +199,10 @@ class PolarFormulaPath(_Curve):
 
     def __post_init__(self) -> None:
         names = (f"{self.key}.r", f"{self.key}.phi")
-        curve = CurveFormulas(self.r, self.phi, names, polar=True)
+        curve = _curve_formulas()(self.r, self.phi, names, polar=True)
         object.__setattr__(self, "_curve", curve)
         p = np.linspace(0.0, 1.0, CHECK_SAMPLES)
-        raw = CurveFormulas(self.r, self.phi, names)(p)  # r, φ and their derivatives
+        raw = _curve_formulas()(self.r, self.phi, names)(p)  # r, φ and their derivatives
         _check_finite(raw, names, p)
         if not (raw[0] > 0).all():
             k = int(np.argmax(raw[0] <= 0))
