@@ -164,8 +164,18 @@ class _Curve:
         return (type(self), tuple(getattr(self, f.name) for f in fields(self)))
 
 
+class _FormulaCurve(_Curve):
+    """A curve from formulas: `_curve` (set in `__post_init__`) evaluates z, z', z''."""
+
+    def evaluate(self, p):
+        return self._curve(np.asarray(p, dtype=float))
+
+    def evaluate_scalar(self, p: float):
+        return self._curve(float(p))
+
+
 @dataclass(frozen=True)
-class FormulaPath(_Curve):
+class FormulaPath(_FormulaCurve):
     """x(p), y(p) as formulas in p ∈ [0, 1] (m), e.g. ``FormulaPath("50 + 10*p", "20*p")``."""
 
     x: str
@@ -177,15 +187,9 @@ class FormulaPath(_Curve):
         object.__setattr__(self, "_curve", _curve_formulas()(self.x, self.y, names))
         self._check(names)
 
-    def evaluate(self, p):
-        return self._curve(np.asarray(p, dtype=float))
-
-    def evaluate_scalar(self, p: float):
-        return self._curve(float(p))
-
 
 @dataclass(frozen=True)
-class PolarFormulaPath(_Curve):
+class PolarFormulaPath(_FormulaCurve):
     """r(p) (m, > 0) and φ(p) (rad) about the origin as formulas in p ∈ [0, 1].
 
     The curve is x = r cos φ, y = r sin φ; a `SensorView` recomputes ρ, φ about its sensor
@@ -209,12 +213,6 @@ class PolarFormulaPath(_Curve):
             rule = f"must be > 0; it is {raw[0][k]:.3g} at p = {p[k]:.6g}"
             raise InvalidInputError(names[0], rule)
         self._check(names)
-
-    def evaluate(self, p):
-        return self._curve(np.asarray(p, dtype=float))
-
-    def evaluate_scalar(self, p: float):
-        return self._curve(float(p))
 
 
 @dataclass(frozen=True)
