@@ -45,6 +45,7 @@ from ..errors import FlightoptError
 from ..models import radiation
 from ..problems.evasion_path import GivenPath, SensorView
 from ..result import Result, Trajectory, Verification
+from ._checks import exceeded
 
 RTOL = 1e-12
 ATOL = 1e-12
@@ -123,7 +124,7 @@ def verify_path(path: GivenPath, nu: float, duration: float, sensor, result: Res
         "final_parameter": abs(p_end - 1.0),
         "risk": abs(risk - claimed),
     }
-    failed = [k for k in tol if not errors[k] <= tol[k]]
+    failed = exceeded(errors, tol)
     if failed:
         message = "re-simulation of the speed law: " + ", ".join(
             f"{k} off by {errors[k]:.3g} > {tol[k]:.3g}" for k in failed

@@ -14,6 +14,7 @@ from scipy.integrate import solve_ivp
 
 from ..problems.landing import SoftLanding
 from ..result import Result, Trajectory, Verification
+from ._checks import describe, exceeded
 
 RTOL = 1e-12
 ATOL = 1e-12
@@ -149,9 +150,9 @@ def verify(problem: SoftLanding, result: Result) -> Verification:
         "ground_penetration": max(0.0, -float(np.min(trajectory.states["altitude"]))),
         "propellant_excess": max(0.0, float(end[2]) - problem.vehicle.propellant),
     }
-    failed = [k for k in tol if not errors[k] <= tol[k]]
+    failed = exceeded(errors, tol)
     if failed:
-        words = "; ".join(f"{k.replace('_', ' ')} {errors[k]:.3g} > {tol[k]:.3g}" for k in failed)
+        words = describe(errors, tol, failed)
         message = f"re-simulation of the controls misses the soft landing: {words}"
     else:
         message = (

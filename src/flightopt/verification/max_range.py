@@ -18,6 +18,7 @@ from scipy.integrate import solve_ivp
 
 from ..problems.max_range import MaxRange
 from ..result import Result, Trajectory, Verification
+from ._checks import describe, exceeded
 
 RTOL = 1e-12
 ATOL_RELATIVE = 1e-13
@@ -137,9 +138,9 @@ def verify(problem: MaxRange, result: Result) -> Verification:
             max(0.0, -np.min(angles), np.max(angles) - 0.5 * math.pi) if angles.size else 0.0
         ),
     }
-    failed = [k for k in tol if not errors[k] <= tol[k]]
+    failed = exceeded(errors, tol)
     if failed:
-        words = "; ".join(f"{k.replace('_', ' ')} {errors[k]:.3g} > {tol[k]:.3g}" for k in failed)
+        words = describe(errors, tol, failed)
         message = f"re-simulation of the controls misses the claimed flight: {words}"
     else:
         message = (
