@@ -22,6 +22,11 @@ target at the origin the extremal is unique, so the NLP has one answer to find.
     (one start: 9.5e-6, 2.4e-6, 6.0e-7 s at 100, 200, 400 intervals), and from the
     straight-line guess some solves end in Infeasible_Problem_Detected.
 
+(c) indirect shooting (`flightopt.solvers.shooting.zermelo.solve`, the whole solve with
+    its fan of extremals, best of 10 repeats, 3 with --quick) on the two published
+    cases: PROPT zermeloOne (w = exp(−x² − y² + 0.25)) and Betts Ex. 10.148 (the linear
+    shear, flown numerically here); target ≤ 50 ms a solve each.
+
 It is a benchmark, not a test: it always exits 0 and states whether the targets are met
 (closed form ≥ 1000× the solves/s of IPOPT, ODE miss ≤ 1e-10, 100 % closed-form success).
 """
@@ -133,18 +138,19 @@ def solve_ipopt(problem, x0, y0):
 TARGET_SHOOTING_MS = 50.0
 
 
-def _shooting_ms(repeats: int) -> float:
-    """Best wall time (ms) of the indirect shooting on the zermeloOne field."""
+def _shooting_ms(case_id: str, repeats: int) -> tuple[float, float]:
+    """Best wall time (ms) of the whole indirect-shooting solve of a published case,
+    and the final time it finds."""
     from flightopt.problems.zermelo_cases import CASES
     from flightopt.solvers.shooting import zermelo as shooting
 
-    problem = next(c.problem for c in CASES if c.id == "propt_zermelo_one")
+    problem = next(c.problem for c in CASES if c.id == case_id)
     best = math.inf
     for _ in range(repeats):
         start = time.perf_counter()
-        shooting.solve(problem)
+        result = shooting.solve(problem)
         best = min(best, time.perf_counter() - start)
-    return best * 1e3
+    return best * 1e3, result.quantities["final_time"]
 
 
 def main(argv=None):
@@ -233,11 +239,19 @@ def main(argv=None):
         f"{args.sub / rate_ipopt * 1e3 / args.sub:.1f} ms per solve."
     )
     met = ratio >= TARGET_SPEEDUP and np.max(miss) <= TOL_MISS and not bad_closed.any()
-    shooting_ms = _shooting_ms(3 if args.quick else 10)
+    repeats = 3 if args.quick else 10
+    shooting_ms, T_one = _shooting_ms("propt_zermelo_one", repeats)
+    betts_ms, T_betts = _shooting_ms("betts2010_ex10_148", repeats)
     print(
         f"- shooting on a smooth non-linear field (PROPT zermeloOne, w = exp(−x² − y² + 0.25)),"
-        f" whole solve with its fan of extremals: {shooting_ms:.0f} ms per solve (target "
-        f"{TARGET_SHOOTING_MS:g} ms: {'met' if shooting_ms <= TARGET_SHOOTING_MS else 'NOT met'})"
+        f" whole solve with its fan of extremals: {shooting_ms:.1f} ms per solve, "
+        f"T = {T_one:.10f} s (target {TARGET_SHOOTING_MS:g} ms: "
+        f"{'met' if shooting_ms <= TARGET_SHOOTING_MS else 'NOT met'})"
+    )
+    print(
+        f"- shooting on the linear shear (Betts Ex. 10.148, by shooting, not the closed form): "
+        f"{betts_ms:.1f} ms per solve, T = {T_betts:.10f} s (target {TARGET_SHOOTING_MS:g} ms: "
+        f"{'met' if betts_ms <= TARGET_SHOOTING_MS else 'NOT met'})"
     )
     print()
     print(

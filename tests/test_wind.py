@@ -110,6 +110,57 @@ def test_fields_broadcast_arrays(name):
                 assert np.allclose([c[j, i] for c in result], at, rtol=1e-14, atol=1e-15)
 
 
+@pytest.mark.parametrize("name", ANALYTIC)
+def test_velocity_and_gradient_is_velocity_then_gradient(name):
+    """The fused evaluation the shooting's right-hand side calls gives the same six
+    numbers as the two separate ones, on floats (floats out) and on arrays."""
+    field = ANALYTIC[name]
+    for point in POINTS:
+        fused = field.velocity_and_gradient(*point)
+        assert len(fused) == 6 and all(isinstance(value, float) for value in fused)
+        separate = [*field.velocity(*point), *field.gradient(*point)]
+        assert np.allclose(fused, separate, rtol=1e-15, atol=1e-16)
+    x, y, t = (np.array(c) for c in zip(*POINTS, strict=True))
+    arrays = field.velocity_and_gradient(x, y, t)
+    separate = [*field.velocity(x, y, t), *field.gradient(x, y, t)]
+    for a, b in zip(arrays, separate, strict=True):
+        assert np.allclose(np.broadcast_to(a, x.shape), b, rtol=1e-15, atol=1e-16)
+
+
+def test_rankine_fused_float_path_inside_outside_and_nan():
+    vortex = ANALYTIC["rankine"]
+    for r in (0.0, 0.3, 1.0, 1.1, 3.0):  # the centre, inside, the edge, outside
+        point = (0.5 + r * 0.6, -0.3 + r * 0.8)
+        fused = vortex.velocity_and_gradient(*point)
+        separate = [*vortex.velocity(*point), *vortex.gradient(*point)]
+        assert np.allclose(fused, separate, rtol=1e-15, atol=1e-16)
+    assert all(math.isnan(value) for value in vortex.velocity_and_gradient(math.nan, 0.0))
+    assert all(np.isnan(vortex.velocity(math.nan, 0.0)))
+
+
+def test_grid_velocity_and_gradient_and_the_composed_fallback():
+    from flightopt.models.wind import fused_evaluation
+
+    grid = Grid.from_field(EVERY_FUNCTION, AXIS[11:], AXIS[11:], times=[0.0, 1.0, 2.5])
+    for point in [(0.3, 0.2, 0.0), (1.7, -1.1, 0.7), (-0.9, 0.4, 2.5)]:
+        separate = [*grid.velocity(*point), *grid.gradient(*point)]
+        assert grid.velocity_and_gradient(*point) == pytest.approx(separate, rel=1e-15)
+    with pytest.raises(OutsideGrid):
+        grid.velocity_and_gradient(9.0, 0.0, 0.0)
+
+    class Plain:  # a field of someone else's, with only the two methods WindField asks
+        time_dependent = False
+
+        def velocity(self, x, y, t=0.0):
+            return x * y, -x
+
+        def gradient(self, x, y, t=0.0):
+            return y, x, -1.0, 0.0
+
+    assert fused_evaluation(Plain())(2.0, 3.0, 0.0) == (6.0, -2.0, 3.0, 2.0, -1.0, 0.0)
+    assert fused_evaluation(grid) == grid.velocity_and_gradient
+
+
 def test_every_field_is_a_wind_field():
     grid = Grid.from_field(VORTEX, np.linspace(-1, 1, 5), np.linspace(-1, 1, 5))
     for field in [*ANALYTIC.values(), grid]:

@@ -6,6 +6,11 @@ A wind field gives the velocity (u, v) of the air at (x, y, t) and its spatial g
     β̇ = v_x sin²β + (u_x − v_y) sin β cos β − u_y cos²β      (seed 000 eq. 21)
 
 The analytic fields accept NumPy arrays (broadcast together) and CasADi symbols.
+
+An extremal's right-hand side needs both at every point, and shooting evaluates it some
+10⁴ times a solve: `velocity_and_gradient` gives all six numbers in one call, sharing
+the work the two would repeat (the fields here offer it; `fused_evaluation` composes it
+for a field that does not).
 """
 
 from __future__ import annotations
@@ -30,6 +35,19 @@ class WindField(Protocol):
         """(∂u/∂x, ∂u/∂y, ∂v/∂x, ∂v/∂y), 1/s."""
 
 
+def fused_evaluation(field: WindField):
+    """A function (x, y, t) → (u, v, u_x, u_y, v_x, v_y): the field's own
+    `velocity_and_gradient` where it has one, else its velocity and then its gradient."""
+    fused = getattr(field, "velocity_and_gradient", None)
+    if fused is not None:
+        return fused
+
+    def both(x, y, t=0.0):
+        return (*field.velocity(x, y, t), *field.gradient(x, y, t))
+
+    return both
+
+
 def _zero(x):
     return 0 * x
 
@@ -49,6 +67,11 @@ class Uniform:
         z = _zero(x + y)
         return z, z, z, z
 
+    def velocity_and_gradient(self, x, y, t=0.0):
+        """(u, v, u_x, u_y, v_x, v_y) in one call."""
+        z = _zero(x + y)
+        return self.u + z, self.v + z, z, z, z, z
+
 
 @dataclass(frozen=True)
 class LinearShear:
@@ -63,6 +86,11 @@ class LinearShear:
     def gradient(self, x, y, t=0.0):
         z = _zero(x + y)
         return z, -self.rate + z, z, z
+
+    def velocity_and_gradient(self, x, y, t=0.0):
+        """(u, v, u_x, u_y, v_x, v_y) in one call."""
+        z = _zero(x + y)
+        return -self.rate * y + z, z, z, -self.rate + z, z, z
 
 
 @dataclass(frozen=True)
@@ -102,6 +130,22 @@ class RankineVortex:
         wx = -2 * w * dx / B.fmax(r2, a2) * outside
         wy = -2 * w * dy / B.fmax(r2, a2) * outside
         return -wx * dy, -wy * dy - w, wx * dx + w, wy * dx
+
+    def velocity_and_gradient(self, x, y, t=0.0):
+        """(u, v, u_x, u_y, v_x, v_y) in one call; on floats by plain arithmetic (the
+        array path's `np.where` would turn every number into a 0-d array)."""
+        if not (isinstance(x, float | int) and isinstance(y, float | int)):
+            return (*self.velocity(x, y, t), *self.gradient(x, y, t))
+        dx, dy = x - self.x0, y - self.y0
+        r2 = dx * dx + dy * dy
+        a2 = self.core_radius**2
+        k = self.circulation / (2 * math.pi)
+        if r2 <= a2:  # solid-body rotation: ω = k/a² is constant
+            w = k / a2
+            return -w * dy, w * dx, 0.0, -w, w, 0.0
+        w = k / r2  # NaN lands here, and stays NaN, as on arrays
+        wx, wy = -2 * w * dx / r2, -2 * w * dy / r2
+        return -w * dy, w * dx, -wx * dy, -wy * dy - w, wx * dx + w, wy * dx
 
 
 def _select(condition, a, b):

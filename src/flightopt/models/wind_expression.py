@@ -422,6 +422,8 @@ class _Evaluator:
         return tuple(np.broadcast_to(np.asarray(v, dtype=float), x.shape).copy() for v in values)
 
     def __call__(self, x, y, t):
+        if type(x) is float and type(y) is float and type(t) is float:
+            return self.scalar(x, y, t)  # an ODE right-hand side's call: skip the rest
         if isinstance(x, float | int) and isinstance(y, float | int) and isinstance(t, float | int):
             return self.scalar(float(x), float(y), float(t))
         if B._is_casadi(x, y, t):
@@ -439,10 +441,11 @@ class Expression:
     `key` names the entry in error messages (``wind.u``, ``wind.v``). `time_dependent` is
     True iff either formula mentions t.
 
-    `velocity` and `gradient` take floats (fast path, floats out), NumPy arrays
-    (broadcast together, arrays out) or CasADi symbols (expressions out). Where a formula
-    is undefined (log of a negative number, division by zero) the result is NaN or
-    infinite, as in CasADi, rather than an exception.
+    `velocity`, `gradient` and `velocity_and_gradient` (all six in one evaluation) take
+    floats (fast path, floats out), NumPy arrays (broadcast together, arrays out) or
+    CasADi symbols (expressions out). Where a formula is undefined (log of a negative
+    number, division by zero) the result is NaN or infinite, as in CasADi, rather than an
+    exception.
     """
 
     u: str
@@ -451,6 +454,7 @@ class Expression:
     time_dependent: bool = field(init=False, compare=False)
     _velocity: _Evaluator = field(init=False, repr=False, compare=False)
     _gradient: _Evaluator = field(init=False, repr=False, compare=False)
+    _both: _Evaluator = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         x, y, t = (casadi.SX.sym(name) for name in "xyt")
@@ -465,6 +469,9 @@ class Expression:
         setattr_(self, "time_dependent", u_has_t or v_has_t)
         setattr_(self, "_velocity", _Evaluator("wind_velocity", [x, y, t], [u, v]))
         setattr_(self, "_gradient", _Evaluator("wind_gradient", [x, y, t], gradient))
+        # One algorithm for all six: CasADi shares the subexpressions velocity and
+        # gradient have in common (exp(−x² − y²) is computed once, not twice).
+        setattr_(self, "_both", _Evaluator("wind_both", [x, y, t], [u, v, *gradient]))
 
     def __reduce__(self):
         """Pickle the formulas, not the compiled functions (for multiprocessing)."""
@@ -477,3 +484,7 @@ class Expression:
     def gradient(self, x, y, t=0.0):
         """(∂u/∂x, ∂u/∂y, ∂v/∂x, ∂v/∂y), 1/s."""
         return self._gradient(x, y, t)
+
+    def velocity_and_gradient(self, x, y, t=0.0):
+        """(u, v, ∂u/∂x, ∂u/∂y, ∂v/∂x, ∂v/∂y) in one evaluation."""
+        return self._both(x, y, t)

@@ -29,6 +29,12 @@ MIN_POINTS = 4
 """A bicubic spline needs at least 4 points along each axis."""
 
 
+# (component 0 = u or 1 = v, x-order, y-order) of the spline derivatives to evaluate
+_VELOCITY = ((0, 0, 0), (1, 0, 0))
+_GRADIENT = ((0, 1, 0), (0, 0, 1), (1, 1, 0), (1, 0, 1))
+_BOTH = _VELOCITY + _GRADIENT
+
+
 def _g(value: float) -> str:
     return f"{value:.6g}"
 
@@ -165,11 +171,16 @@ class Grid:
 
     def velocity(self, x, y, t=0.0):
         """(u, v), m/s."""
-        return self._evaluate(x, y, t, ((0, 0, 0), (1, 0, 0)))
+        return self._evaluate(x, y, t, _VELOCITY)
 
     def gradient(self, x, y, t=0.0):
         """(∂u/∂x, ∂u/∂y, ∂v/∂x, ∂v/∂y), 1/s, from the spline's derivatives."""
-        return self._evaluate(x, y, t, ((0, 1, 0), (0, 0, 1), (1, 1, 0), (1, 0, 1)))
+        return self._evaluate(x, y, t, _GRADIENT)
+
+    def velocity_and_gradient(self, x, y, t=0.0):
+        """(u, v, ∂u/∂x, ∂u/∂y, ∂v/∂x, ∂v/∂y) in one call: one bounds check and one
+        time-slice lookup for all six."""
+        return self._evaluate(x, y, t, _BOTH)
 
     def _evaluate(self, x, y, t, orders):
         """Each of `orders` = (component 0 = u or 1 = v, x-order, y-order) at the points."""

@@ -9,6 +9,11 @@ changes sign where an extremal passes through the target: every sign change betw
 neighbouring fan headings brackets a hitting extremal, which Brent's method refines in
 β0 alone (T is the time of that closest approach). The fastest hit is the answer;
 none within the time horizon means the target is not reached (infeasible).
+
+Some fifty extremals are flown a solve, so they are flown by `dop853.integrate`:
+`solve_ivp`'s DOP853, step for step, on plain floats, with the wind's velocity and
+gradient from one fused evaluation (`zermelo_flight`), about five times faster than
+`solve_ivp` on this three-state system.
 """
 
 from __future__ import annotations
@@ -18,12 +23,13 @@ import math
 import time
 
 import numpy as np
-from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
 from ...errors import FlightoptError
 from ...problems.zermelo import Zermelo
 from ...result import Result, Status, Trajectory
+from .dop853 import integrate
+from .zermelo_flight import ClampedWind, approach_event, domain_event, extremal_rhs
 
 METHOD = "shooting"
 RTOL = 1e-12
@@ -49,84 +55,39 @@ def applies(problem: Zermelo) -> str | None:
     return None
 
 
-def _approach_event(problem: Zermelo):
-    xt, yt = problem.target.x, problem.target.y
-
-    def closest(t, s):
-        dx, dy = problem.rhs(t, s[0], s[1], s[2])
-        return (s[0] - xt) * dx + (s[1] - yt) * dy
-
-    closest.direction = 1  # distance stops decreasing: a local minimum
-    closest.terminal = MAX_APPROACHES
-    return closest
-
-
-def _domain_event(problem: Zermelo):
-    """For a wind known only on a box (a grid): stop where the extremal leaves it, so
-    that the approaches before that still count."""
-    if not isinstance(problem.wind, _ClampedWind):
-        return None
-    w = problem.wind
-    x0, x1, y0, y1 = w.x0, w.x1, w.y0, w.y1
-
-    def inside(t, s):
-        return min(s[0] - x0, x1 - s[0], s[1] - y0, y1 - s[1])
-
-    inside.terminal = True
-    inside.direction = -1
-    return inside
-
-
-class _ClampedWind:
-    """A wind known on a box, held constant beyond its edges.
-
-    Integrators evaluate the right-hand side a little past the point where an event will
-    stop them; for a gridded wind that would raise. The extremals are stopped at the
-    edge by `_domain_event`, so the held values never shape an answer: a path through
-    the target lies inside the box, and the verification flies it in the real field.
-    """
-
-    def __init__(self, wind) -> None:
-        self.wind, self.time_dependent = wind, wind.time_dependent
-        (self.x0, self.x1), (self.y0, self.y1) = wind.bounds[:2]
-
-    def _clamp(self, x, y):
-        return np.clip(x, self.x0, self.x1), np.clip(y, self.y0, self.y1)
-
-    def velocity(self, x, y, t=0.0):
-        return self.wind.velocity(*self._clamp(x, y), t)
-
-    def gradient(self, x, y, t=0.0):
-        return self.wind.gradient(*self._clamp(x, y), t)
-
-
 class _Fan:
     """Extremals from the start, integrated at a given tolerance, counting evaluations."""
 
     def __init__(self, problem: Zermelo, horizon: float, rtol: float) -> None:
         if getattr(problem.wind, "bounds", None) is not None:
-            problem = dataclasses.replace(problem, wind=_ClampedWind(problem.wind))
-        self.problem, self.horizon, self.rtol, self.nfev = problem, horizon, rtol, 0
+            problem = dataclasses.replace(problem, wind=ClampedWind(problem.wind))
+        self.problem, self.horizon, self.rtol = problem, horizon, rtol
+        self.rhs = extremal_rhs(problem)
+        self._flights: list = []
         self._seen: dict[float, tuple[list, object]] = {}
         """misses and solution per heading: Brent's method ends on a heading it has
         flown, and the answer's heading law comes from that same flight."""
-        domain = _domain_event(problem)
-        self.events = [_approach_event(problem)] + ([domain] if domain else [])
+        domain = domain_event(problem)
+        self.events = [approach_event(problem, MAX_APPROACHES)] + ([domain] if domain else [])
 
     def extremal(self, heading0: float, t_end: float | None = None, dense: bool = False):
         p = self.problem
-        sol = solve_ivp(
-            p.extremal_rhs,
+        sol = integrate(
+            self.rhs,
             (0.0, self.horizon if t_end is None else t_end),
-            [p.start.x, p.start.y, heading0],
-            method="DOP853",
+            (p.start.x, p.start.y, heading0),
             rtol=self.rtol,
             atol=self.rtol,
-            events=None if t_end is not None else self.events,
+            events=() if t_end is not None else self.events,
             dense_output=dense,
         )
-        self.nfev += sol.nfev
+        self._flights.append(sol)
         return sol
+
+    @property
+    def nfev(self) -> int:
+        """Right-hand side evaluations so far, with those of dense outputs built since."""
+        return sum(flight.nfev for flight in self._flights)
 
     def misses(self, heading0: float) -> list[tuple[float, float, float]]:
         """(signed miss, time, distance) at each closest approach, in order."""
@@ -142,7 +103,7 @@ class _Fan:
         for t, s in zip(
             sol.t_events[0][:MAX_APPROACHES], sol.y_events[0][:MAX_APPROACHES], strict=False
         ):
-            dx, dy = p.rhs(t, s[0], s[1], s[2])
+            dx, dy, _ = self.rhs(t, *s)
             ex, ey = s[0] - p.target.x, s[1] - p.target.y
             speed = math.hypot(dx, dy)
             if speed == 0:  # the wind cancels the airspeed: a standstill, not an approach
@@ -182,8 +143,8 @@ def _brackets(fan: _Fan) -> list[tuple[float, float, int]]:
 
 def _hits(problem: Zermelo, horizon: float, tol: float, refine_all: bool = False):
     """(T, β0, refined, flight) of the extremals through the target, the fastest ones
-    refined to full precision (with their dense solution); and the number of function
-    evaluations.
+    refined to full precision (with their dense solution); and a function that counts
+    the right-hand side evaluations (so far: a dense solution is built when first used).
 
     The fan and a first root per bracket use a loose tolerance (COARSE_RTOL, COARSE_XTOL);
     only candidates within 1e-5 of the fastest time are solved again at rtol 1e-12, from
@@ -213,7 +174,7 @@ def _hits(problem: Zermelo, horizon: float, tol: float, refine_all: bool = False
                 if len(m) > k and m[k][2] <= tol:
                     hits.append((m[k][1], root % (2 * math.pi), True, fine.flight(root)))
                 break
-    return hits, coarse.nfev + fine.nfev
+    return hits, lambda: coarse.nfev + fine.nfev
 
 
 def extremals(problem: Zermelo) -> list[tuple[float, float]]:
@@ -260,7 +221,7 @@ def solve(problem: Zermelo) -> Result:
     horizon = HORIZON * d / problem.airspeed
     found, nfev = _hits(problem, horizon, tol=1e-9 * max(d, 1.0))
     hits = [(T, h, sol) for T, h, refined, sol in found if refined]
-    stats = {"nfev": nfev, "extremals": len(found)}
+    stats = {"nfev": nfev(), "extremals": len(found)}
     if not hits:
         stats["wall_time"] = time.perf_counter() - start
         return Result(
@@ -275,6 +236,7 @@ def solve(problem: Zermelo) -> Result:
     final_time, heading0, sol = min(hits, key=lambda hit: hit[0])
     t = np.linspace(0.0, final_time, 400)
     x, y, heading = sol.sol(t)
+    stats["nfev"] = nfev()  # now with the dense output just built
     values = {
         "final_time": float(final_time),
         "initial_heading_deg": math.degrees(heading0) % 360.0,
