@@ -1,10 +1,11 @@
 """The one-way layers of the package (README 'Architecture'), checked on the source.
 
 Each module may import flightopt modules of its own layer-rank or below, never above;
-sibling packages of the same rank (plotting, reporting) do not import each other; only
-`flightopt.plotting` imports matplotlib. `flightopt/__init__.py` is the public facade
-and exempt (it re-exports from below, and imports neither plotting nor the CLI).
-"""
+sibling packages of the same rank do not import each other; only `flightopt.plotting`
+imports matplotlib. `reporting` sits one rank above `plotting`: its HTML reports embed
+plotting's figures, and plotting never needs reporting. `flightopt/__init__.py` is the
+public facade and exempt (it re-exports from below, and imports neither plotting nor the
+CLI)."""
 
 from __future__ import annotations
 
@@ -24,7 +25,8 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("api",),
     ("io", "reproduce"),
     ("sweep",),
-    ("plotting", "reporting"),
+    ("plotting",),
+    ("reporting",),
     ("cli",),
     ("__main__",),
 )
@@ -97,6 +99,17 @@ def test_import_flightopt_does_not_load_matplotlib():
     import sys
 
     code = "import sys, flightopt; print('matplotlib' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False"
+
+
+@pytest.mark.parametrize("module", ["plotly", "jinja2"])
+def test_import_flightopt_does_not_load_the_report_libraries(module):
+    """plotly (about 0.3 s) and jinja2 are for HTML reports only: loaded when one is made."""
+    import subprocess
+    import sys
+
+    code = f"import sys, flightopt; print({module!r} in sys.modules)"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"
 

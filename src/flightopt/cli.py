@@ -38,6 +38,7 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument("--json", action="store_true", help="print one JSON object")
     s.add_argument("--plot", metavar="PNG", help="write a figure of the trajectory")
     s.add_argument("--path", metavar="CSV", help="write the trajectory samples as CSV")
+    s.add_argument("--report", metavar="HTML", help="write a self-contained HTML report")
     g = sub.add_parser(
         "region", help="the existence region of the constant-speed evasion problem (seed 003)"
     )
@@ -48,6 +49,8 @@ def _parser() -> argparse.ArgumentParser:
     g.add_argument("--csv", metavar="CSV", help="also write the grid: ratio, dphi, exists")
     r = sub.add_parser("reproduce", help="recompute every published value")
     r.add_argument("--json", action="store_true", help="print a JSON list of rows")
+    r.add_argument("--report", metavar="HTML", help="also write the table and figures as HTML")
+    _report_parser(sub)
     return p
 
 
@@ -63,7 +66,7 @@ def _write_figure(fig, path: str) -> None:
 
 def _solve(args) -> int:
     from .io import scenario as scenario_io
-    from .io.output import result_to_dict
+    from .io.output import dumps, result_document
     from .reporting.text import result_summary
 
     try:
@@ -76,10 +79,13 @@ def _solve(args) -> int:
             raise FlightoptError(f"--intervals must be from 2 to {scenario_io.MAX_INTERVALS}")
         options["intervals"] = args.intervals
     result = solve(scenario.problem, method=args.method or scenario.method, **options)
+    document = result_document(result, scenario, args.scenario)
     if args.json:
-        print(json.dumps(result_to_dict(result, scenario.problem), indent=2))
+        print(dumps(document))
     else:
         print(result_summary(result, scenario.problem, scenario.title))
+    if args.report:
+        _solve_report(document, result, scenario, args)
     if args.plot:
         if result.trajectory is None:
             print(f"no figure written: {result.message}", file=sys.stderr)
@@ -111,14 +117,50 @@ def _write_text(text: str, path: str, option: str) -> None:
 
 def _reproduce(args) -> int:
     from .reporting.text import reproduce_table
-    from .reproduce import rows
+    from .reproduce import case_results
 
-    table = rows()
+    cases = case_results()
+    table = [row for c in cases for row in c.rows]
     if args.json:
         print(json.dumps([r.as_dict() for r in table], indent=2))
     else:
         print(reproduce_table(table))
+    if args.report:
+        _reproduce_report(cases, args)
     return 1 if any(r.verdict == "mismatch" for r in table) else 0
+
+
+def _report_parser(sub) -> None:
+    """`flightopt report result.json -o out.html`: the HTML report of a saved result."""
+    p = sub.add_parser("report", help="write the HTML report of a result saved by solve --json")
+    p.add_argument("result", help="a JSON file written by `flightopt solve SCENARIO --json`")
+    p.add_argument("-o", "--output", metavar="HTML", required=True, help="write the report")
+
+
+def _report(args) -> int:
+    from .io import result_json
+    from .reporting.result_report import result_report
+
+    data = result_json.read(args.result)
+    _write_text(result_report(data), args.output, "-o")
+    print(f"report written to {args.output}")
+    return 0
+
+
+def _solve_report(document, result, scenario, args) -> None:
+    from .reporting.result_report import result_report
+
+    _write_text(result_report(document, result, scenario), args.report, "--report")
+    if not args.json:
+        print(f"report written to {args.report}")
+
+
+def _reproduce_report(cases, args) -> None:
+    from .reporting.reproduce_report import reproduce_report
+
+    _write_text(reproduce_report(cases), args.report, "--report")
+    if not args.json:
+        print(f"report written to {args.report}")
 
 
 def _region(args) -> int:
@@ -157,6 +199,7 @@ def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     try:
         commands = {"solve": _solve, "reproduce": _reproduce, "region": _region}
+        commands["report"] = _report
         return commands[args.command](args)
     except FlightoptError as exc:
         print(f"error: {exc}", file=sys.stderr)

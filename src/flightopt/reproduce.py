@@ -10,6 +10,7 @@ bug (the computed value agrees with none of these).
 
 from __future__ import annotations
 
+from collections.abc import Collection
 from dataclasses import dataclass
 
 from .api import solve
@@ -19,7 +20,7 @@ from .problems.evasion_path_cases import CASES as EVASION_PATH_CASES
 from .problems.landing_cases import CASES as LANDING_CASES
 from .problems.ocp_cases import CASES as OCP_CASES
 from .problems.zermelo_cases import CASES as ZERMELO_CASES
-from .result import Status
+from .result import Result, Status
 from .verification.landing import simulate
 
 
@@ -67,7 +68,6 @@ def _zermelo_evidence(case: PublishedCase) -> str:
     """List the extremals through the target, each flown by the re-simulation."""
     import math
 
-    from .result import Result, Status
     from .solvers.shooting.zermelo import extremals, heading_law
     from .verification import verify
 
@@ -90,7 +90,16 @@ def _zermelo_evidence(case: PublishedCase) -> str:
     return f"flightopt finds {len(found)} extremals through the target: " + "; ".join(parts)
 
 
-def _case_rows(case: PublishedCase, evidence) -> list[Row]:
+@dataclass(frozen=True)
+class CaseResult:
+    """One published case recomputed: the case, flightopt's answer, and its rows."""
+
+    case: PublishedCase
+    result: Result
+    rows: tuple[Row, ...]
+
+
+def _case_result(case: PublishedCase, evidence) -> CaseResult:
     result = solve(case.problem, case.method, **dict(case.options))
     units = getattr(case.problem, "QUANTITIES", {})
     rows = []
@@ -131,23 +140,30 @@ def _case_rows(case: PublishedCase, evidence) -> list[Row]:
                 result.method,
             )
         )
-    return rows
+    return CaseResult(case, result, tuple(rows))
+
+
+def case_results(only: Collection[str] | None = None) -> list[CaseResult]:
+    """Every published case recomputed (or those whose id is in `only`), in source order;
+    a report draws each answer."""
+    groups = (
+        (LANDING_CASES, _landing_evidence),
+        (ZERMELO_CASES, _zermelo_evidence),
+        (OCP_CASES, _no_evidence),
+        (EVASION_CASES, _evasion_evidence),
+        (EVASION_PATH_CASES, _no_evidence),
+    )
+    return [
+        _case_result(case, evidence)
+        for cases, evidence in groups
+        for case in cases
+        if only is None or case.id in only
+    ]
 
 
 def rows() -> list[Row]:
     """Every published value flightopt reproduces, in source order."""
-    out: list[Row] = []
-    for case in LANDING_CASES:
-        out.extend(_case_rows(case, _landing_evidence))
-    for case in ZERMELO_CASES:
-        out.extend(_case_rows(case, _zermelo_evidence))
-    for case in OCP_CASES:
-        out.extend(_case_rows(case, _no_evidence))
-    for case in EVASION_CASES:
-        out.extend(_case_rows(case, _evasion_evidence))
-    for case in EVASION_PATH_CASES:
-        out.extend(_case_rows(case, _no_evidence))
-    return out
+    return [row for c in case_results() for row in c.rows]
 
 
 def _no_evidence(case: PublishedCase) -> str:

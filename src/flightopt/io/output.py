@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import json
 import math
 from typing import Any
 
@@ -74,6 +75,58 @@ def _fields(obj: Any) -> Any:
         fields = {f.name: _fields(getattr(obj, f.name)) for f in dataclasses.fields(obj)}
         return {"type": type(obj).__name__, **fields}
     return obj
+
+
+def result_document(result: Result, scenario: Any, source: str = "") -> dict[str, Any]:
+    """`result_to_dict` plus what a report needs to be drawn again from the JSON alone:
+    the title, the unit of each quantity, the scenario as given (`source`: its file, the
+    TOML text with its comments, the document with units as written) and the trajectory
+    samples. The keys of `result_to_dict` are unchanged."""
+    problem = scenario.problem
+    out = result_to_dict(result, problem)
+    out["title"] = scenario.title
+    out["units"] = dict(getattr(problem, "QUANTITIES", {}))
+    out["scenario"] = {
+        "file": str(source),
+        "text": getattr(scenario, "text", ""),
+        "document": scenario.document,
+    }
+    out["trajectory"] = trajectory_to_dict(result.trajectory)
+    return _clean(out)
+
+
+def trajectory_to_dict(trajectory: Trajectory | None) -> dict[str, Any] | None:
+    """The samples as plain data: t, states, controls, costates, switching functions and
+    the named instants (null where the result has no trajectory)."""
+    if trajectory is None:
+        return None
+    return _clean(
+        {
+            "t": trajectory.t,
+            "states": dict(trajectory.states),
+            "controls": dict(trajectory.controls),
+            "costates": dict(trajectory.costates),
+            "switching": dict(trajectory.switching),
+            "events": dict(trajectory.events),
+        }
+    )
+
+
+def dumps(data: Any) -> str:
+    """JSON indented by two spaces, except that a list of plain values stays on one line:
+    a trajectory would otherwise take one line per sample."""
+    return _dump(data, 0)
+
+
+def _dump(x: Any, level: int) -> str:
+    pad, inner = "  " * level, "  " * (level + 1)
+    if isinstance(x, dict) and x:
+        items = [f"{inner}{json.dumps(k)}: {_dump(v, level + 1)}" for k, v in x.items()]
+        return "{\n" + ",\n".join(items) + f"\n{pad}}}"
+    if isinstance(x, list) and any(isinstance(v, dict | list) for v in x):
+        items = [f"{inner}{_dump(v, level + 1)}" for v in x]
+        return "[\n" + ",\n".join(items) + f"\n{pad}]"
+    return json.dumps(x)
 
 
 def trajectory_csv(trajectory: Trajectory) -> str:

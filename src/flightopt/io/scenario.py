@@ -10,7 +10,7 @@ message starts with the dotted key.
 from __future__ import annotations
 
 import tomllib
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -52,6 +52,8 @@ class Scenario:
     """The TOML document as written (units unconverted), for reports."""
     options: dict[str, Any] = field(default_factory=dict)
     """Solver options from `[solver]` beyond the method (collocation: ``intervals``)."""
+    text: str = ""
+    """The TOML text as written, comments included ("" when built from a dict)."""
 
 
 def from_dict(document: dict[str, Any], base_dir: Path | None = None) -> Scenario:
@@ -100,7 +102,7 @@ def loads(text: str, base_dir: Path | None = None) -> Scenario:
         document = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise InvalidInputError("scenario", f"is not valid TOML: {exc}") from None
-    return from_dict(document, base_dir)
+    return replace(from_dict(document, base_dir), text=text)
 
 
 def load(path: str | Path) -> Scenario:

@@ -7,6 +7,7 @@ from matplotlib.figure import Figure
 
 from ..result import Result
 from .evasion import evasion_figure, region_figure
+from .kind import figure_kind
 from .landing import landing_figure
 from .trajectory import trajectory_figure
 from .zermelo import zermelo_figure
@@ -15,13 +16,12 @@ from .zermelo import zermelo_figure
 def figure(result: Result, problem, title: str = "") -> Figure:
     """The standard figure for `result` of `problem`, whatever its kind: a collocation
     answer shows its states, controls, costates and switching functions."""
-    if result.solution is not None:
-        return trajectory_figure(result, title)
-    if result.problem == "evasion":
+    kind = figure_kind(result, problem)
+    if kind == "evasion":
         return evasion_figure(result, problem, title)
-    if result.problem == "soft-landing":
+    if kind == "soft-landing":
         return landing_figure(result, title)
-    if result.problem == "zermelo":
+    if kind == "zermelo":
         return zermelo_figure(result, problem, title)
     return trajectory_figure(result, title)
 
@@ -29,6 +29,7 @@ def figure(result: Result, problem, title: str = "") -> Figure:
 __all__ = [
     "evasion_figure",
     "figure",
+    "figure_kind",
     "landing_figure",
     "region_figure",
     "trajectory_figure",

@@ -7,6 +7,8 @@ import math
 import numpy as np
 from matplotlib.figure import Figure
 
+from .evasion_data import constant_speed_law, f_curve, spirals
+
 
 def region_figure(nu: float, ratio, dphi, exists, title: str = "") -> Figure:
     """The region where a constant-speed path of least risk exists, for the normalised
@@ -42,37 +44,23 @@ def evasion_figure(result, problem, title: str = "") -> Figure:
     """The path(s) around the sensor (every winding's logarithmic spiral, thinner for a
     larger projection, like the paper's Fig. 6, and the path found, thick), the speed
     law, and for the constant-speed general case F(z) with its root (like Fig. 8)."""
-    from ..solvers.closed_form import evasion_general, evasion_speed
-
     traj = result.trajectory
-    constant = problem.mode == "constant-speed"
-    frame = None
-    if constant and result.quantities.get("z_deg") is not None:
-        g = evasion_speed.geometry(problem)
-        dphi = g.mirror * (result["target_angle"] - g.phi_a)
-        frame = evasion_general.Frame(g.nu_c, g.r_a, g.r_b, dphi, g.T)
-    fig = Figure(figsize=(13 if frame else 9.5, 4.8), layout="constrained")
-    axes = fig.subplots(1, 3 if frame else 2)
+    curve = f_curve(result, problem)
+    fig = Figure(figsize=(13 if curve else 9.5, 4.8), layout="constrained")
+    axes = fig.subplots(1, 3 if curve else 2)
     plane, speed = axes[0], axes[1]
     sx, sy = problem.sensor.x, problem.sensor.y
     (xa, ya), (xb, yb) = (problem.start.x, problem.start.y), (problem.target.x, problem.target.y)
-    if constant:
-        rho_a, phi_a = np.log(math.hypot(xa - sx, ya - sy)), math.atan2(ya - sy, xa - sx)
-        rho_b = np.log(math.hypot(xb - sx, yb - sy))
-        cands = evasion_speed.candidates(problem)
-        largest = max(c["projection"] for c in cands) or 1.0
-        s = np.linspace(0.0, 1.0, 400)
-        for c in cands:
-            rho = rho_a + s * (rho_b - rho_a)
-            phi = phi_a + s * (c["target_angle"] - phi_a)
-            width = 0.6 + 2.4 * (1 - c["projection"] / largest)
-            plane.plot(
-                sx + np.exp(rho) * np.cos(phi),
-                sy + np.exp(rho) * np.sin(phi),
-                lw=width,
-                alpha=0.6,
-                label=f"spiral k = {c['k']}, R = {c['risk']:.4g}",
-            )
+    windings = spirals(problem)
+    largest = max((c["projection"] for c, _, _ in windings), default=0.0) or 1.0
+    for c, x, y in windings:
+        plane.plot(
+            x,
+            y,
+            lw=0.6 + 2.4 * (1 - c["projection"] / largest),
+            alpha=0.6,
+            label=f"spiral k = {c['k']}, R = {c['risk']:.4g}",
+        )
     if traj is not None:
         plane.plot(traj["x"], traj["y"], color="k", lw=2.5, label="path found")
     plane.plot([sx], [sy], "r*", ms=12, label="sensor")
@@ -81,26 +69,18 @@ def evasion_figure(result, problem, title: str = "") -> Figure:
     plane.set_aspect("equal", adjustable="datalim")
     plane.legend(fontsize=7, loc="best")
     plane.set_title("paths around the sensor", fontsize=9)
-    if traj is not None and "speed" in traj.controls:
-        speed.plot(traj.t, traj["speed"], lw=1.6)
-    elif traj is not None and constant and "speed" in result.quantities:
-        speed.plot([traj.t[0], traj.t[-1]], [result["speed"]] * 2, lw=1.6)
+    law = constant_speed_law(result)
+    if law is not None:
+        speed.plot(*law, lw=1.6)
     speed.set_xlabel("t (s)")
     speed.set_ylabel("speed (m/s)")
     speed.set_title("speed law", fontsize=9)
     speed.grid(alpha=0.3)
-    if frame is not None:
+    if curve is not None:
         ax = axes[2]
-        z = np.linspace(-0.5 * np.pi + 1e-6, 0.5 * np.pi - 1e-6, 600)
-        values = []
-        for zz in z:
-            try:
-                values.append(float(evasion_general.F_value(frame, float(zz))))
-            except (ValueError, ZeroDivisionError, ArithmeticError):
-                values.append(np.nan)
-        ax.plot(np.degrees(z), values, lw=1.5, label="F(z)")
-        z0 = math.radians(result["z_deg"])
-        ax.plot([result["z_deg"]], [evasion_general.F_value(frame, z0)], "ro", label="root")
+        z_deg, values, root, at_root = curve
+        ax.plot(z_deg, values, lw=1.5, label="F(z)")
+        ax.plot([root], [at_root], "ro", label="root")
         ax.set_xlabel("z (deg)")
         ax.set_title("F(z) and its root (Lemma 3)", fontsize=9)
         ax.grid(alpha=0.3)

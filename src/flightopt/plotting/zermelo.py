@@ -6,6 +6,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from ..result import Result
+from .zermelo_data import wind_grid
 
 
 def zermelo_figure(result: Result, problem, title: str = "") -> Figure:
@@ -16,25 +17,9 @@ def zermelo_figure(result: Result, problem, title: str = "") -> Figure:
     x, y = traj["x"], traj["y"]
     fig = Figure(figsize=(11, 5), layout="constrained")
     ax, ax_h = fig.subplots(1, 2, width_ratios=(1.3, 1))
-    xs = [problem.start.x, problem.target.x, *x]
-    ys = [problem.start.y, problem.target.y, *y]
-    pad = 0.15 * max(np.ptp(xs), np.ptp(ys), 1e-9)
-    gx, gy = np.meshgrid(
-        np.linspace(min(xs) - pad, max(xs) + pad, 21), np.linspace(min(ys) - pad, max(ys) + pad, 21)
-    )
-    try:
-        u, v = problem.wind.velocity(gx, gy, 0.0)
-        ax.quiver(
-            gx,
-            gy,
-            np.broadcast_to(u, gx.shape),
-            np.broadcast_to(v, gx.shape),
-            color="0.6",
-            width=0.002,
-            label="wind at t = 0",
-        )
-    except Exception:  # a gridded field does not cover the whole box: draw no arrows
-        pass
+    grid = wind_grid(result, problem)
+    if grid is not None:
+        ax.quiver(*grid, color="0.6", width=0.002, label="wind at t = 0")
     ax.plot(x, y, color="C0", lw=2, label="minimum-time path")
     ax.plot(problem.start.x, problem.start.y, "o", color="C2", ms=8, label="start")
     ax.plot(problem.target.x, problem.target.y, "*", color="C3", ms=12, label="target")

@@ -1,0 +1,24 @@
+"""Which figure a result gets: one rule for the static and the interactive figures."""
+
+from __future__ import annotations
+
+from ..result import Result
+
+
+def figure_kind(result: Result, problem=None) -> str:
+    """``collocation`` (states, controls, costates, switching functions), ``evasion``,
+    ``soft-landing``, ``zermelo``, or ``trajectory`` (every sample against time).
+
+    A collocation answer is recognised by its raw solution or, for a result read back
+    from JSON (which has none), by its method. The evasion and Zermelo figures draw the
+    problem (sensor, wind), so without it they fall back to ``trajectory``."""
+    from ..solvers import TRANSCRIPTIONS
+
+    traj = result.trajectory
+    if result.solution is not None or result.method in {name for name, _ in TRANSCRIPTIONS}:
+        return "collocation"
+    if result.problem in ("evasion", "zermelo") and problem is not None:
+        return result.problem
+    if result.problem == "soft-landing" and traj is not None and "altitude" in traj.states:
+        return "soft-landing"
+    return "trajectory"
