@@ -45,3 +45,15 @@ def test_evasion_benchmark_quick_run_agrees_with_solving():
     )
     assert out.returncode == 0, out.stderr
     assert "0 disagree" in out.stdout and "0 failures" in out.stdout
+
+
+def test_sweep_benchmark_quick_run():
+    out = subprocess.run(
+        [sys.executable, str(ROOT / "bench" / "sweep.py"), "--quick"],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.count("rows read back 90,000") == 2
+    assert out.stdout.count("tables identical: True") == 2

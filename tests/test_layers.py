@@ -27,6 +27,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("sweep",),
     ("plotting",),
     ("reporting",),
+    ("sweep_cli",),
     ("cli",),
     ("__main__",),
 )

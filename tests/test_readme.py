@@ -38,6 +38,14 @@ def test_readme_python_block_runs(code):
 
 @pytest.mark.parametrize("text", _blocks("toml"))
 def test_readme_scenario_block_loads(text):
+    if text.lstrip().startswith("# examples/sweep_"):  # a sweep file, quoted
+        from flightopt import sweep
+
+        name = text.lstrip().splitlines()[0].removeprefix("# examples/")
+        assert (ROOT / "examples" / name).read_text(encoding="utf-8").count("[grid]") == 1
+        spec = sweep.from_dict(__import__("tomllib").loads(text), ROOT / "examples")
+        assert spec.size == 1000
+        return
     loaded = scenario.loads(text)
     assert flightopt.solve(loaded.problem).success
 

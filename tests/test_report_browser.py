@@ -165,3 +165,31 @@ def test_reproduce_report_in_the_browser(reports):
     assert visit.page.locator("#case-moravec2011_tab4_2 .js-plotly-plot").count() == 1
     visit.check_clean()
 
+
+def test_sweep_report_in_the_browser(browser, tmp_path):
+    """The sweep report: static maps (no plotly.js), the counts and rows of the table."""
+    import pyarrow.parquet as pq
+
+    from sweep_helpers import write_sweep
+
+    path = write_sweep(
+        tmp_path,
+        '[grid]\n"initial.altitude" = { values = [100, 2000, 11000] }\n'
+        '"initial.velocity" = { values = [-300, -50, 0, 20] }\n',
+    )
+    out, html = tmp_path / "e.parquet", tmp_path / "sweep.html"
+    with contextlib.redirect_stdout(io.StringIO()):
+        assert main(["sweep", str(path), "-o", str(out), "--report", str(html)]) == 0
+    visit = Visit(browser, html)
+    page = visit.loaded()
+    widths = page.eval_on_selector_all("#maps img", "imgs => imgs.map(i => i.naturalWidth)")
+    assert len(widths) == 5 and min(widths) > 100
+    assert page.inner_text("#counts").startswith("12 scenarios")
+    table = pq.read_table(out).sort_by("point")
+    shown = page.eval_on_selector_all("#sweep-table tbody tr", "rows => rows.length")
+    assert shown == table.num_rows
+    shot = tmp_path / "sweep.png"
+    page.screenshot(path=str(shot), full_page=True)
+    assert shot.stat().st_size > 20_000
+    visit.check_clean()
+    page.close()

@@ -17,7 +17,11 @@ from flightopt.io.scenario import PROBLEMS, Scenario, from_dict, load, loads
 KINDS = ", ".join(f'"{k}"' for k in PROBLEMS)
 """The problem kinds in the order the error message lists them."""
 
-EXAMPLES = sorted((Path(__file__).parents[1] / "examples").glob("*.toml"))
+EXAMPLES = sorted(
+    p
+    for p in (Path(__file__).parents[1] / "examples").glob("*.toml")
+    if not p.name.startswith("sweep_")  # sweep files: tests/test_sweep_spec.py
+)
 
 VALID = {
     "vehicle": {"mass": "1000.0", "exhaust_velocity": "1000.0", "max_mass_flow": "50.0"},
@@ -94,8 +98,7 @@ RULES = [
     ),
     pytest.param(
         scenario(top="problem = {kind = 'soft-landing'}"),
-        f"problem: unknown problem; one of {KINDS} "
-        "(got {'kind': 'soft-landing'})",
+        f"problem: unknown problem; one of {KINDS} (got {{'kind': 'soft-landing'}})",
         id="problem-given-as-table",
     ),
     pytest.param(

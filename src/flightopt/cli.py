@@ -3,7 +3,8 @@
 Exit codes: 0 solved and verified; 2 bad input (scenario, arguments, method); 3 no
 admissible solution (infeasible); 4 the solver or its verification failed; 1 `reproduce`
 found a value it cannot reproduce; 70 an internal error (a bug: please report it);
-130 interrupted (Ctrl-C).
+130 interrupted (Ctrl-C). `sweep` exits 0 once every point has its row, whatever the
+points' statuses (infeasible points are results; the summary counts them).
 """
 
 from __future__ import annotations
@@ -51,6 +52,9 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("--json", action="store_true", help="print a JSON list of rows")
     r.add_argument("--report", metavar="HTML", help="also write the table and figures as HTML")
     _report_parser(sub)
+    from .sweep_cli import add_parsers as add_sweep_parsers
+
+    add_sweep_parsers(sub)
     return p
 
 
@@ -132,12 +136,23 @@ def _reproduce(args) -> int:
 
 def _report_parser(sub) -> None:
     """`flightopt report result.json -o out.html`: the HTML report of a saved result."""
-    p = sub.add_parser("report", help="write the HTML report of a result saved by solve --json")
-    p.add_argument("result", help="a JSON file written by `flightopt solve SCENARIO --json`")
+    p = sub.add_parser(
+        "report", help="write the HTML report of a result saved by solve --json, or of a sweep"
+    )
+    p.add_argument(
+        "result",
+        help="a JSON file written by `flightopt solve SCENARIO --json`, or a sweep's folder",
+    )
     p.add_argument("-o", "--output", metavar="HTML", required=True, help="write the report")
 
 
 def _report(args) -> int:
+    if Path(args.result).is_dir():
+        from .sweep_cli.report import sweep_report_html
+
+        _write_text(sweep_report_html(Path(args.result)), args.output, "-o")
+        print(f"report written to {args.output}")
+        return 0
     from .io import result_json
     from .reporting.result_report import result_report
 
@@ -195,11 +210,25 @@ def _region(args) -> int:
     return 0
 
 
+def _sweep(args) -> int:
+    from .sweep_cli import sweep_command
+
+    return sweep_command(args, _write_text)
+
+
+def _sweep_plot(args) -> int:
+    from .sweep_cli import sweep_plot_command
+
+    return sweep_plot_command(args, _write_figure)
+
+
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     try:
         commands = {"solve": _solve, "reproduce": _reproduce, "region": _region}
         commands["report"] = _report
+        commands["sweep"] = _sweep
+        commands["sweep-plot"] = _sweep_plot
         return commands[args.command](args)
     except FlightoptError as exc:
         print(f"error: {exc}", file=sys.stderr)

@@ -7,7 +7,7 @@ A plain TOML number is taken as SI already. The unit registry is built on first 
 from __future__ import annotations
 
 import re
-from functools import cache
+from functools import cache, lru_cache
 
 from ..errors import InvalidInputError
 
@@ -51,6 +51,13 @@ def to_si(key: str, value: object, unit: str, what: str) -> object:
     """
     if not isinstance(value, str):
         return value
+    return _to_si(key, value, unit, what)
+
+
+@lru_cache(maxsize=4096)
+def _to_si(key: str, value: str, unit: str, what: str) -> float:
+    # Cached: a sweep builds its base scenario once per point, and pint takes about
+    # 0.1 ms per conversion. Errors are not cached (they are raised, not returned).
     example = f'must be a number or a quantity with a unit like "12 {unit}"'
     if len(value) > MAX_LENGTH:
         raise InvalidInputError(key, f"{example}, at most {MAX_LENGTH} characters", value)

@@ -32,7 +32,9 @@ def sweep_report(
         total=sum(counts.values()),
         columns=columns,
         rows=[[r.get(c) for c in columns] for r in rows[:max_rows]],
-        omitted=max(0, (len(rows) if total_rows is None else total_rows) - min(len(rows), max_rows)),
+        omitted=max(
+            0, (len(rows) if total_rows is None else total_rows) - min(len(rows), max_rows)
+        ),
         figures=[
             static_block(fig, f"map-{i}", caption) for i, (caption, fig) in enumerate(figures)
         ],

@@ -1,0 +1,177 @@
+"""The `flightopt sweep` and `flightopt sweep-plot` commands.
+
+`sweep` runs a sweep file into its Parquet folder (`store`), resuming what an earlier
+run of the same sweep finished; `sweep-plot` draws a map from such a folder.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+import time
+from collections import Counter
+from pathlib import Path
+
+from ..errors import FlightoptError
+from .progress import Progress
+from .store import Store
+
+MAX_WORKERS = 512
+
+
+def add_parsers(sub) -> None:
+    w = sub.add_parser(
+        "sweep",
+        help="solve a scenario over a grid of its parameters (resumable)",
+        description="Solve the base scenario of a sweep file at every grid point and "
+        "write one row per point to a Parquet folder. Run the same command again after "
+        "an interruption to resume.",
+    )
+    w.add_argument("sweep_file", help="the sweep file (TOML): base, [grid], [output]")
+    w.add_argument("-o", "--output", help="the Parquet folder (default: [output] path)")
+    w.add_argument("--workers", type=int, default=1, help="local worker processes (default 1)")
+    w.add_argument("--scheduler", metavar="ADDRESS", help="a Dask scheduler, tcp://host:8786")
+    w.add_argument(
+        "--restart", action="store_true", help="discard results of an earlier, different sweep"
+    )
+    w.add_argument("--quiet", action="store_true", help="no progress line")
+    w.add_argument("--json", action="store_true", help="print the summary as JSON")
+    w.add_argument("--report", metavar="HTML", help="also write the sweep's HTML report")
+    p = sub.add_parser("sweep-plot", help="draw a map of a sweep's results")
+    p.add_argument("table", help="the sweep's Parquet folder")
+    p.add_argument("--x", required=True, help="swept key on the horizontal axis")
+    p.add_argument("--y", required=True, help="swept key on the vertical axis")
+    p.add_argument("--z", required=True, help="the result column to map (e.g. switch_time)")
+    p.add_argument(
+        "--where",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="fix another swept key (repeatable)",
+    )
+    p.add_argument("-o", "--output", metavar="PNG", help="figure path (default: beside table)")
+
+
+def _statuses(store: Store, chunks) -> Counter:
+    import pyarrow.parquet as pq
+
+    counts: Counter = Counter()
+    for chunk in chunks:
+        data, _ = store.paths(chunk)
+        counts.update(pq.read_table(data, columns=["status"])["status"].to_pylist())
+    return counts
+
+
+def sweep_command(args, write_text) -> int:
+    from .. import sweep
+
+    if not 1 <= args.workers <= MAX_WORKERS:
+        raise FlightoptError(f"--workers must be from 1 to {MAX_WORKERS}")
+    if args.scheduler and args.workers != 1:
+        raise FlightoptError(
+            "--workers and --scheduler exclude each other: the cluster has its own workers"
+        )
+    spec = sweep.load(args.sweep_file)
+    output = Path(args.output) if args.output else spec.output
+    if output is None:
+        raise FlightoptError(f"{args.sweep_file}: give [output] path or -o FOLDER")
+    digest = sweep.sweep_hash(spec)
+    store = Store(output)
+    started = time.perf_counter()
+    try:
+        manifest = store.open(digest, args.restart)
+        if manifest is None:
+            per_point = sweep.probe(spec, sweep.run_chunk)
+            size = sweep.chunk_points(spec, per_point, args.workers)
+            manifest = {
+                "sweep": digest,
+                "flightopt": _version(),
+                "code": sweep.code_fingerprint(),
+                "points": spec.size,
+                "chunk_points": size,
+                "sweep_file": str(args.sweep_file),
+                "grid": spec.outline(),
+            }
+            store.write_manifest(manifest)
+        all_chunks = sweep.chunks(spec, int(manifest["chunk_points"]))
+        todo = [c for c in all_chunks if not store.finished(c)]
+        done = spec.size - sum(c.size for c in todo)
+        show = not args.quiet and not args.json and sys.stderr.isatty()
+        progress = Progress(spec.size, done, enabled=show)
+        results = sweep.execute(spec, todo, workers=args.workers, scheduler=args.scheduler)
+        try:
+            for chunk, table in results:
+                store.write(chunk, table)
+                progress.advance(chunk.size)
+        except KeyboardInterrupt:
+            results.close()  # stops the workers now, not at the interpreter's exit
+            progress.finish()
+            print(
+                f"interrupted: {progress.done} of {spec.size} points are saved in {output}; "
+                "run the same command again to resume",
+                file=sys.stderr,
+            )
+            return 130
+        progress.finish()
+        counts = _statuses(store, all_chunks)
+    finally:
+        store.close()
+    elapsed = time.perf_counter() - started
+    summary = {
+        "points": spec.size,
+        "resumed_from": done,
+        "solved_now": spec.size - done,
+        "seconds": elapsed,
+        "statuses": dict(counts.most_common()),
+        "output": str(output),
+        "chunks": len(all_chunks),
+    }
+    if args.json:
+        print(json.dumps(summary, indent=2))
+    else:
+        rate = (spec.size - done) / elapsed if elapsed > 0 else math.inf
+        again = f" ({done} were already done)" if done else ""
+        print(f"sweep: {spec.size} points{again} in {elapsed:.1f} s ({rate:,.0f} points/s)")
+        print("  " + ", ".join(f"{k} {v}" for k, v in counts.most_common()))
+        print(f"table written to {output} (read it with pandas.read_parquet)")
+    if args.report:
+        from .report import sweep_report_html
+
+        write_text(sweep_report_html(output), args.report, "--report")
+        if not args.json:
+            print(f"report written to {args.report}")
+    return 0
+
+
+def _version() -> str:
+    from .._version import __version__
+
+    return __version__
+
+
+def sweep_plot_command(args, write_figure) -> int:
+    import pyarrow.parquet as pq
+
+    from ..plotting.sweep import sweep_figure
+    from ..sweep.maps import sweep_map
+
+    folder = Path(args.table)
+    if not folder.exists():
+        raise FlightoptError(f"sweep table not found: {folder}")
+    try:
+        table = pq.read_table(folder)
+    except Exception as exc:  # pyarrow raises several types for unreadable data
+        raise FlightoptError(f"cannot read the sweep table {folder}: {exc}") from None
+    where = {}
+    for item in args.where:
+        name, sep, value = item.partition("=")
+        if not sep or not name:
+            raise FlightoptError(f"--where {item}: expected KEY=VALUE")
+        where[name] = value
+    m = sweep_map(table, args.x, args.y, args.z, where)
+    output = args.output or str(folder.with_name(f"{folder.stem}_{args.z}.png"))
+    write_figure(sweep_figure(m, folder.name), output)
+    counts = ", ".join(f"{k} {v}" for k, v in m.counts.items())
+    print(f"map of {args.z} over {args.x} × {args.y} ({counts}) written to {output}")
+    return 0

@@ -1,0 +1,63 @@
+"""The HTML report of a sweep folder: its status counts, its first rows, and a map of
+each result quantity over the first two numeric swept keys (any further swept keys held
+at their first value, as the caption says)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pyarrow as pa
+import pyarrow.parquet as pq
+
+from ..errors import FlightoptError
+from .store import MANIFEST
+
+NOT_QUANTITIES = ("point", "verification_worst", "solve_time")
+MAX_MAPS = 8
+
+
+def read_sweep(folder: Path) -> tuple[pa.Table, dict]:
+    """The sweep's table (sorted by point) and manifest; a clear error if it is not one."""
+    manifest_path = folder / MANIFEST
+    if not manifest_path.is_file():
+        raise FlightoptError(f"{folder} is not a sweep folder (no {MANIFEST})")
+    try:
+        manifest = json.loads(manifest_path.read_text(encoding="utf-8"))
+        table = pq.read_table(folder).sort_by("point")
+    except Exception as exc:  # JSON and pyarrow raise several types for unreadable data
+        raise FlightoptError(f"cannot read the sweep {folder}: {exc}") from None
+    return table, manifest
+
+
+def sweep_report_html(folder: Path) -> str:
+    from ..plotting.sweep import sweep_figure
+    from ..reporting.sweep_report import sweep_report
+    from ..sweep.maps import sweep_map
+
+    table, manifest = read_sweep(folder)
+    grid = manifest.get("grid", {})
+    axes = list(grid.get("axes", {}))
+    numeric = [a for a in axes if a in table.column_names and pa.types.is_floating(table[a].type)]
+    counts = {}
+    for status in table["status"].to_pylist():
+        counts[status] = counts.get(status, 0) + 1
+    figures = []
+    if len(numeric) >= 2 and table.num_rows:
+        x, y = numeric[:2]
+        first = table.slice(0, 1).to_pylist()[0]
+        where = {a: str(first[a]) for a in axes if a not in (x, y)}
+        quantities = [
+            f.name
+            for f in table.schema
+            if pa.types.is_floating(f.type) and f.name not in (*axes, *NOT_QUANTITIES)
+        ]
+        for z in quantities[:MAX_MAPS]:
+            m = sweep_map(table, x, y, z, where)
+            if m.solved.any():
+                fixed = ", ".join(f"{k} = {v}" for k, v in where.items())
+                caption = f"{z} over {x} × {y}" + (f" ({fixed})" if fixed else "")
+                figures.append((caption, sweep_figure(m, z)))
+    rows = table.drop_columns(["verification_errors"]).slice(0, 2000).to_pylist()
+    title = f"Sweep {folder.name}: {manifest.get('points', table.num_rows)} points"
+    return sweep_report(title, rows, counts, figures, total_rows=table.num_rows)
