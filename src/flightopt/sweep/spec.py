@@ -269,6 +269,17 @@ def _run_options(run: Any) -> tuple[float | None, float]:
     return (None if timeout is None else float(timeout)), float(chunk)
 
 
+def _read_toml(path: Path, what: str, key: str) -> dict[str, Any]:
+    try:
+        return tomllib.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise FlightoptError(f"{what} not found: {path}") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise FlightoptError(f"cannot read {what} {path}: {exc}") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise InvalidInputError(key, f"{path} is not valid TOML: {exc}") from None
+
+
 def from_dict(document: dict[str, Any], base_dir: Path) -> SweepSpec:
     """Validate a parsed sweep document; paths in it are relative to `base_dir`."""
     for key in document:
@@ -278,14 +289,7 @@ def from_dict(document: dict[str, Any], base_dir: Path) -> SweepSpec:
     if not isinstance(base_name, str) or not base_name:
         raise InvalidInputError("base", "required: the scenario file to sweep", base_name)
     base_path = base_dir / base_name
-    try:
-        base = tomllib.loads(base_path.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise FlightoptError(f"base: scenario file not found: {base_path}") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise FlightoptError(f"base: cannot read {base_path}: {exc}") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise InvalidInputError("base", f"{base_path} is not valid TOML: {exc}") from None
+    base = _read_toml(base_path, "base: scenario file", "base")
     try:
         scenario_io.from_dict(base, base_path.parent)
     except FlightoptError as exc:
@@ -329,14 +333,7 @@ def from_dict(document: dict[str, Any], base_dir: Path) -> SweepSpec:
 def load(path: str | Path) -> SweepSpec:
     """Read and validate a sweep file."""
     path = Path(path)
-    try:
-        document = tomllib.loads(path.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise FlightoptError(f"sweep file not found: {path}") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise FlightoptError(f"cannot read sweep file {path}: {exc}") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise InvalidInputError("sweep", f"is not valid TOML: {exc}") from None
+    document = _read_toml(path, "sweep file", "sweep")
     try:
         return from_dict(document, path.parent)
     except FlightoptError as exc:

@@ -120,31 +120,11 @@ def verify_batch(
     ``estimate.altitude_error``, ``estimate.velocity_error``: the widened error estimates
     the verdicts were settled with (the miss is within that of the exact flight's).
     """
-    H, V, m0, k, alpha, t_s, t_f, m_f, g, c, dry = (
-        a.astype(float)
-        for a in np.broadcast_arrays(
-            *map(
-                np.asarray,
-                (
-                    altitude,
-                    velocity,
-                    mass,
-                    exhaust_velocity,
-                    max_mass_flow,
-                    switch_time,
-                    final_time,
-                    final_mass,
-                    gravity,
-                    drag_coefficient,
-                    dry_mass,
-                ),
-            )
-        )
-    )
-    shape = H.shape
-    H, V, m0, k, alpha, t_s, t_f, m_f, g, c, dry = (
-        a.ravel() for a in (H, V, m0, k, alpha, t_s, t_f, m_f, g, c, dry)
-    )
+    given = (altitude, velocity, mass, exhaust_velocity, max_mass_flow, switch_time)
+    given += (final_time, final_mass, gravity, drag_coefficient, dry_mass)
+    arrays = np.broadcast_arrays(*map(np.asarray, given))
+    shape = arrays[0].shape
+    H, V, m0, k, alpha, t_s, t_f, m_f, g, c, dry = (a.astype(float).ravel() for a in arrays)
     tol = tolerances(H, V, g, m0, k, alpha, m_f, t_f, constant_mass)
     size = H.size
     out = {name: np.full(size, np.nan) for name in (*tol, "propellant_excess")}
