@@ -7,7 +7,7 @@ from matplotlib.figure import Figure
 
 from ..result import Result
 from .evasion import evasion_figure, region_figure
-from .kind import figure_kind
+from .kind import draw, figure_kind
 from .landing import landing_figure
 from .trajectory import trajectory_figure
 from .zermelo import zermelo_figure
@@ -16,14 +16,15 @@ from .zermelo import zermelo_figure
 def figure(result: Result, problem, title: str = "") -> Figure:
     """The standard figure for `result` of `problem`, whatever its kind: a collocation
     answer shows its states, controls, costates and switching functions."""
-    kind = figure_kind(result, problem)
-    if kind == "evasion":
-        return evasion_figure(result, problem, title)
-    if kind == "soft-landing":
-        return landing_figure(result, title)
-    if kind == "zermelo":
-        return zermelo_figure(result, problem, title)
-    return trajectory_figure(result, title)
+    return draw(
+        result,
+        problem,
+        title,
+        evasion=evasion_figure,
+        landing=landing_figure,
+        zermelo=zermelo_figure,
+        trajectory=trajectory_figure,
+    )
 
 
 __all__ = [

@@ -22,3 +22,13 @@ def figure_kind(result: Result, problem=None) -> str:
     if result.problem == "soft-landing" and traj is not None and "altitude" in traj.states:
         return "soft-landing"
     return "trajectory"
+
+
+def draw(result: Result, problem, title: str, *, evasion, landing, zermelo, trajectory):
+    """Call the figure function of `result`'s kind: the one dispatch of every backend
+    (matplotlib, plotly). `evasion` and `zermelo` take (result, problem, title), the
+    others (result, title)."""
+    kind = figure_kind(result, problem)
+    if kind in ("evasion", "zermelo"):
+        return (evasion if kind == "evasion" else zermelo)(result, problem, title)
+    return (landing if kind == "soft-landing" else trajectory)(result, title)

@@ -5,7 +5,7 @@ reporting layer embeds them (plotly.js once per file)."""
 from __future__ import annotations
 
 from ...result import Result
-from ..kind import figure_kind
+from ..kind import draw
 from .evasion import evasion_figure
 from .landing import landing_figure
 from .trajectory import trajectory_figure
@@ -18,14 +18,15 @@ def interactive_figure(result: Result, problem=None, title: str = ""):
     None when the result has no trajectory to draw."""
     if result.trajectory is None:
         return None
-    kind = figure_kind(result, problem)
-    if kind == "evasion":
-        return evasion_figure(result, problem, title)
-    if kind == "soft-landing":
-        return landing_figure(result, title)
-    if kind == "zermelo":
-        return zermelo_figure(result, problem, title)
-    return trajectory_figure(result, title)
+    return draw(
+        result,
+        problem,
+        title,
+        evasion=evasion_figure,
+        landing=landing_figure,
+        zermelo=zermelo_figure,
+        trajectory=trajectory_figure,
+    )
 
 
 __all__ = [
