@@ -8,19 +8,9 @@ from pathlib import Path
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 
 
-def write_sweep(
-    folder: Path,
-    text: str,
-    base: str = "soft_landing_resl_variable.toml",
-    base_text: str | None = None,
-) -> Path:
-    """A sweep file in `folder` whose base scenario is copied there (or written from
-    `base_text`)."""
-    target = folder / base
-    if base_text is None:
-        shutil.copy(EXAMPLES / base, target)
-    else:
-        target.write_text(base_text, encoding="utf-8")
+def write_sweep(folder: Path, text: str, base: str = "soft_landing_resl_variable.toml") -> Path:
+    """A sweep file in `folder` whose base scenario (from examples/) is copied there."""
+    shutil.copy(EXAMPLES / base, folder / base)
     path = folder / "sweep.toml"
     path.write_text(f'base = "{base}"\n{text}', encoding="utf-8")
     return path

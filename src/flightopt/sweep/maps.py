@@ -7,6 +7,7 @@ is not a success are reported in `solved` (False) and hold NaN.
 
 from __future__ import annotations
 
+from collections import Counter
 from dataclasses import dataclass
 
 import numpy as np
@@ -14,7 +15,6 @@ import pyarrow as pa
 import pyarrow.compute as pc
 
 from ..errors import FlightoptError
-from .table import EXTRA_STATUSES
 
 FIXED_COLUMNS = ("point", "status", "message", "method", "verified", "verification_method")
 
@@ -31,7 +31,7 @@ class SweepMap:
     solved: np.ndarray
     """Shape (len(y), len(x)); True where the point's status is success."""
     counts: dict[str, int]
-    """Points per status on the map."""
+    """Points per status on the map, the most frequent first."""
     where: dict[str, float]
 
 
@@ -90,11 +90,7 @@ def sweep_map(
     solved = np.zeros(xs.size * ys.size, dtype=bool)
     grid[cells] = z_flat
     solved[cells] = solved_flat
-    kinds = (
-        *(s for s in ("success", "infeasible", "verification-failed", "solver-failed")),
-        *EXTRA_STATUSES,
-    )
-    counts = {k: int(np.sum(status == k)) for k in kinds if np.any(status == k)}
+    counts = dict(Counter(status.tolist()).most_common())
     return SweepMap(
         x,
         y,
@@ -104,5 +100,5 @@ def sweep_map(
         grid.reshape(ys.size, xs.size),
         solved.reshape(ys.size, xs.size),
         counts,
-        {k: v for k, v in where.items()},
+        where,
     )

@@ -13,6 +13,7 @@ import time
 from collections import Counter
 from pathlib import Path
 
+from .._version import __version__
 from ..errors import FlightoptError
 from .progress import Progress
 from .store import Store
@@ -86,7 +87,7 @@ def sweep_command(args, write_text) -> int:
             size = sweep.chunk_points(spec, per_point, args.workers)
             manifest = {
                 "sweep": digest,
-                "flightopt": _version(),
+                "flightopt": __version__,
                 "code": sweep.code_fingerprint(),
                 "points": spec.size,
                 "chunk_points": size,
@@ -142,12 +143,6 @@ def sweep_command(args, write_text) -> int:
         if not args.json:
             print(f"report written to {args.report}")
     return 0
-
-
-def _version() -> str:
-    from .._version import __version__
-
-    return __version__
 
 
 def sweep_plot_command(args, write_figure) -> int:

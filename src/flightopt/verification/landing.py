@@ -92,10 +92,15 @@ def simulate(problem: SoftLanding, t_switch: float, t_final: float):
 
 def scales(problem: SoftLanding) -> tuple[float, float]:
     """Length and speed scales: the energy height H + V²/(2g) and sqrt(2g·that)."""
-    g = problem.environment.gravity
-    height = problem.initial.altitude + problem.initial.velocity**2 / (2 * g)
-    height = max(height, 1e-3)
-    return height, float(np.sqrt(2 * g * height))
+    init = problem.initial
+    length, speed = scale_arrays(init.altitude, init.velocity, problem.environment.gravity)
+    return float(length), float(speed)
+
+
+def scale_arrays(altitude, velocity, gravity):
+    """`scales` for numbers or NumPy arrays of them (the batch verification's)."""
+    height = np.maximum(altitude + velocity**2 / (2 * gravity), 1e-3)
+    return height, np.sqrt(2 * gravity * height)
 
 
 def tolerances(problem: SoftLanding, t_final: float, final_mass: float) -> dict[str, float]:
@@ -108,17 +113,34 @@ def tolerances(problem: SoftLanding, t_final: float, final_mass: float) -> dict[
     4.1) and matters only for extreme thrust: at αk/(m g) = 2e6 a touchdown velocity is
     not defined better than 1e-6 m/s.
     """
-    length, speed = scales(problem)
-    m_final = final_mass if final_mass > 0 else problem.vehicle.mass
-    a_max = float(
-        problem.vehicle.max_thrust / problem.inertial_mass(problem.vehicle.mass - m_final)
+    veh, init = problem.vehicle, problem.initial
+    limits = tolerance_arrays(
+        init.altitude,
+        init.velocity,
+        problem.environment.gravity,
+        veh.mass,
+        veh.max_thrust,
+        final_mass,
+        t_final,
+        veh.constant_mass,
     )
-    dt = 4 * float(np.finfo(float).eps) * t_final
+    return {name: float(value) for name, value in limits.items()}
+
+
+def tolerance_arrays(
+    altitude, velocity, gravity, mass, thrust, final_mass, t_final, constant_mass: bool
+) -> dict:
+    """`tolerances` for numbers or NumPy arrays of them: one formula for the single and
+    the batch verification."""
+    length, speed = scale_arrays(altitude, velocity, gravity)
+    m_final = np.where(final_mass > 0, final_mass, mass)
+    a_max = thrust / (mass if constant_mass else m_final)
+    dt = 4 * float(np.finfo(float).eps) * np.abs(t_final)
     return {
         "altitude_error": RELATIVE_TOLERANCE * length + speed * dt,
         "velocity_error": RELATIVE_TOLERANCE * speed + a_max * dt,
         "ground_penetration": RELATIVE_TOLERANCE * length + speed * dt,
-        "propellant_excess": 1e-9 * problem.vehicle.mass,
+        "propellant_excess": 1e-9 * mass,
     }
 
 

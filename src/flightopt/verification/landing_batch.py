@@ -13,8 +13,9 @@ wholly within the tolerance (passed) or wholly beyond it (failed). Where it is n
 n doubles for those answers alone, up to `MAX_STEPS`; answers still unresolved are
 returned as such (``resolved`` False) for the caller to verify one by one with
 `landing.verify`; so are rising starts with drag, whose apex makes the right-hand side
-non-smooth. The tolerances are those of `landing.tolerances`, so a batch verdict
-and a single verdict hold a touchdown to the same limits.
+non-smooth. The tolerances come from `landing.tolerance_arrays`, the formula of
+`landing.tolerances`, so a batch verdict and a single verdict hold a touchdown to the same
+limits.
 """
 
 from __future__ import annotations
@@ -22,7 +23,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..models import drag, rocket
-from .landing import RELATIVE_TOLERANCE
+from .landing import tolerance_arrays
 
 METHOD = "rk4-batch"
 FIRST_STEPS = 16
@@ -81,20 +82,6 @@ def _flight(H, V, t_s, t_f, alpha, n, params):
     return end, np.minimum(low1, low2)
 
 
-def tolerances(H, V, g, m0, k, alpha, final_mass, t_final, constant_mass):
-    """`landing.tolerances` for arrays (same formula, same limits)."""
-    length = np.maximum(H + V**2 / (2 * g), 1e-3)
-    speed = np.sqrt(2 * g * length)
-    m_final = np.where(final_mass > 0, final_mass, m0)
-    a_max = alpha * k / (m0 if constant_mass else m_final)
-    dt = 4 * float(np.finfo(float).eps) * np.abs(t_final)
-    return {
-        "altitude_error": RELATIVE_TOLERANCE * length + speed * dt,
-        "velocity_error": RELATIVE_TOLERANCE * speed + a_max * dt,
-        "ground_penetration": RELATIVE_TOLERANCE * length + speed * dt,
-    }
-
-
 def verify_batch(
     *,
     altitude,
@@ -125,9 +112,9 @@ def verify_batch(
     arrays = np.broadcast_arrays(*map(np.asarray, given))
     shape = arrays[0].shape
     H, V, m0, k, alpha, t_s, t_f, m_f, g, c, dry = (a.astype(float).ravel() for a in arrays)
-    tol = tolerances(H, V, g, m0, k, alpha, m_f, t_f, constant_mass)
+    tol = tolerance_arrays(H, V, g, m0, alpha * k, m_f, t_f, constant_mass)
     size = H.size
-    out = {name: np.full(size, np.nan) for name in (*tol, "propellant_excess")}
+    out = {name: np.full(size, np.nan) for name in tol}
     for name in ("altitude_error", "velocity_error"):
         out[f"estimate.{name}"] = np.full(size, np.nan)
     out["steps"] = np.zeros(size, dtype=np.int32)
@@ -171,7 +158,6 @@ def verify_batch(
         # The fine flight of this round is the coarse one of the next.
         coarse = tuple(x[~good] for x in fine)
         n *= 2
-    tol["propellant_excess"] = 1e-9 * m0
     passed = resolved.copy()
     for name, limit in tol.items():
         passed &= out[name] <= limit
