@@ -18,10 +18,8 @@ gradient from one fused evaluation (`zermelo_flight`), about five times faster t
 
 from __future__ import annotations
 
-import dataclasses
 import math
 import time
-from typing import TYPE_CHECKING, cast
 
 import numpy as np
 from scipy.optimize import brentq
@@ -29,11 +27,9 @@ from scipy.optimize import brentq
 from ...errors import FlightoptError
 from ...problems.zermelo import Zermelo
 from ...result import Result, Status, Trajectory
+from ._events import mark_event
 from .dop853 import integrate
-from .zermelo_flight import ClampedWind, approach_event, domain_event, extremal_rhs
-
-if TYPE_CHECKING:
-    from ...models.wind_grid import Grid
+from .zermelo_geometry import geometry
 
 METHOD = "shooting"
 RTOL = 1e-12
@@ -63,23 +59,24 @@ class _Fan:
     """Extremals from the start, integrated at a given tolerance, counting evaluations."""
 
     def __init__(self, problem: Zermelo, horizon: float, rtol: float) -> None:
-        if getattr(problem.wind, "bounds", None) is not None:
-            problem = dataclasses.replace(problem, wind=ClampedWind(problem.wind))
         self.problem, self.horizon, self.rtol = problem, horizon, rtol
-        self.rhs = extremal_rhs(problem)
+        self.geometry = geometry(problem)
+        self.rhs = self.geometry.rhs
         self._flights: list = []
         self._seen: dict[float, tuple[list, object]] = {}
         """misses and solution per heading: Brent's method ends on a heading it has
         flown, and the answer's heading law comes from that same flight."""
-        domain = domain_event(problem)
-        self.events = [approach_event(problem, MAX_APPROACHES)] + ([domain] if domain else [])
+        closest, *domain = self.geometry.events
+        approach = mark_event(
+            lambda t, s, ds: closest(t, s, ds), terminal=MAX_APPROACHES, direction=1
+        )
+        self.events = [approach, *domain]
 
     def extremal(self, heading0: float, t_end: float | None = None, dense: bool = False):
-        p = self.problem
         sol = integrate(
             self.rhs,
             (0.0, self.horizon if t_end is None else t_end),
-            (p.start.x, p.start.y, heading0),
+            self.geometry.initial(heading0),
             rtol=self.rtol,
             atol=self.rtol,
             events=() if t_end is not None else self.events,
@@ -97,7 +94,6 @@ class _Fan:
         """(signed miss, time, distance) at each closest approach, in order."""
         if heading0 in self._seen:
             return self._seen[heading0][0]
-        p = self.problem
         try:
             sol = self.extremal(heading0, dense=self.rtol == RTOL)
         except FlightoptError:  # left the domain of the wind field
@@ -107,12 +103,9 @@ class _Fan:
         for t, s in zip(
             sol.t_events[0][:MAX_APPROACHES], sol.y_events[0][:MAX_APPROACHES], strict=False
         ):
-            dx, dy, _ = self.rhs(t, *s)
-            ex, ey = s[0] - p.target.x, s[1] - p.target.y
-            speed = math.hypot(dx, dy)
-            if speed == 0:  # the wind cancels the airspeed: a standstill, not an approach
-                continue
-            out.append(((dx * ey - dy * ex) / speed, float(t), math.hypot(ex, ey)))
+            miss = self.geometry.miss(t, s)
+            if miss is not None:  # None: a standstill, not an approach
+                out.append((miss[0], float(t), miss[1]))
         self._seen[heading0] = (out, sol)
         return out
 
@@ -212,19 +205,10 @@ def solve(problem: Zermelo) -> Result:
             values,
             control_laws=laws,
         )
-    contains = getattr(problem.wind, "contains", None)
-    if contains is not None and not (
-        contains(problem.start.x, problem.start.y) and contains(problem.target.x, problem.target.y)
-    ):
-        return Result(
-            problem.kind,
-            METHOD,
-            Status.INFEASIBLE,
-            "the start or the target lies outside the wind grid "
-            # Only a gridded wind has `contains`.
-            f"{cast('Grid', problem.wind).bounds[:2]}: extend the grid",
-            stats={},
-        )
+    shape = geometry(problem)
+    outside = shape.outside()
+    if outside is not None:
+        return Result(problem.kind, METHOD, Status.INFEASIBLE, outside, stats={})
     horizon = HORIZON * d / problem.airspeed
     found, nfev = _hits(problem, horizon, tol=1e-9 * max(d, 1.0))
     hits = [(T, h, sol) for T, h, refined, sol in found if refined]
@@ -240,17 +224,18 @@ def solve(problem: Zermelo) -> Result:
             "the target is out of the wind field's domain",
             stats=stats,
         )
-    final_time, heading0, sol = min(hits, key=lambda hit: hit[0])
+    final_time, _, sol = min(hits, key=lambda hit: hit[0])
     t = np.linspace(0.0, final_time, 400)
-    x, y, heading = sol.sol(t)
+    states = sol.sol(t)
     stats["nfev"] = nfev()  # now with the dense output just built
     values = {
         "final_time": float(final_time),
-        "initial_heading_deg": math.degrees(heading0) % 360.0,
-        "final_heading_deg": math.degrees(float(heading[-1])) % 360.0,
+        "initial_heading_deg": shape.heading_deg(states[:, 0]),
+        "final_heading_deg": shape.heading_deg(states[:, -1]),
     }
     stats["wall_time"] = time.perf_counter() - start
-    trajectory = Trajectory(t=t, states={"x": x, "y": y}, controls={"heading": heading})
+    path, controls = shape.trajectory(t, states)
+    trajectory = Trajectory(t=t, states=path, controls=controls)
     return Result(
         problem.kind,
         METHOD,
@@ -260,5 +245,5 @@ def solve(problem: Zermelo) -> Result:
         values,
         trajectory=trajectory,
         stats=stats,
-        control_laws={"heading": lambda s: sol.sol(s)[2]},
+        control_laws={"heading": shape.heading_law(sol)},
     )
