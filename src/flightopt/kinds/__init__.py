@@ -20,6 +20,7 @@ from . import (
     soft_landing,
     vertical_ascent,
     zermelo,
+    zermelo_sphere,
 )
 from ._kind import FIGURES, TRANSCRIPTIONS, MethodEntry, ProblemKind, collocation, resolve
 
@@ -28,6 +29,7 @@ KINDS: dict[str, ProblemKind] = {
     for k in (
         soft_landing.KIND,
         zermelo.KIND,
+        zermelo_sphere.KIND,
         goddard.KIND,
         max_range.KIND,
         vertical_ascent.KIND,

@@ -10,7 +10,9 @@ The analytic fields accept NumPy arrays (broadcast together) and CasADi symbols.
 This module is also the public namespace `flightopt.wind`: `Uniform`, `LinearShear`,
 `RankineVortex` here, and `Expression` (a wind from formulas) and `Grid` (a wind sampled
 on a grid, as read from NetCDF) loaded on first use, since they need CasADi or SciPy's
-splines.
+splines; and the winds on the sphere (`wind_sphere`: u east, v north of latitude and
+longitude): `SolidBodyRotation`, `LatLonExpression`, and `Forecast` (a GRIB or NetCDF
+forecast on a latitude–longitude grid).
 
 An extremal's right-hand side needs both at every point, and shooting evaluates it some
 10⁴ times a solve: `velocity_and_gradient` gives all six numbers in one call, sharing
@@ -28,7 +30,10 @@ from . import _backend as B
 
 if TYPE_CHECKING:  # loaded on first use by __getattr__ below
     from .wind_expression import Expression
+    from .wind_forecast import Forecast
     from .wind_grid import Grid
+    from .wind_sphere import SolidBodyRotation
+    from .wind_sphere_expression import LatLonExpression
 
 
 @runtime_checkable
@@ -169,11 +174,18 @@ def _select(condition, a, b):
     return np.where(condition, a, b)
 
 
-_LAZY = {"Expression": ".wind_expression", "Grid": ".wind_grid"}
+_LAZY = {
+    "Expression": ".wind_expression",
+    "Grid": ".wind_grid",
+    "SolidBodyRotation": ".wind_sphere",
+    "LatLonExpression": ".wind_sphere_expression",
+    "Forecast": ".wind_forecast",
+}
 
 
 def __getattr__(name: str):
-    """`Expression` and `Grid`, imported when first asked for (PEP 562)."""
+    """The fields of other modules (formulas, grids, the sphere's winds), imported when
+    first asked for (PEP 562)."""
     if name in _LAZY:
         import importlib
 
@@ -181,4 +193,14 @@ def __getattr__(name: str):
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
-__all__ = ["Expression", "Grid", "LinearShear", "RankineVortex", "Uniform", "WindField"]
+__all__ = [
+    "Expression",
+    "Forecast",
+    "Grid",
+    "LatLonExpression",
+    "LinearShear",
+    "RankineVortex",
+    "SolidBodyRotation",
+    "Uniform",
+    "WindField",
+]

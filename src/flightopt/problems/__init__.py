@@ -8,13 +8,16 @@ from .evasion_path import FormulaPath, PolarFormulaPath, TablePath
 from .goddard import Goddard
 from .landing import Environment, InitialState, SoftLanding, Vehicle
 from .max_range import MaxRange
+from .obstacles import Circle, Polygon
 from .ocp import Constraint, OptimalControlProblem, Phase
 from .vertical_ascent import VerticalAscent
 from .zermelo import Point, Zermelo
+from .zermelo_sphere import LatLon, ZermeloSphere
 
 __all__ = [
     "Aircraft",
     "AircraftClimb",
+    "Circle",
     "Constraint",
     "DescentStart",
     "Environment",
@@ -24,11 +27,13 @@ __all__ = [
     "Goddard",
     "InitialState",
     "LandingSite",
+    "LatLon",
     "MaxRange",
     "OptimalControlProblem",
     "Phase",
     "Point",
     "PolarFormulaPath",
+    "Polygon",
     "PoweredDescent",
     "PublishedCase",
     "Reference",
@@ -37,4 +42,5 @@ __all__ = [
     "Vehicle",
     "VerticalAscent",
     "Zermelo",
+    "ZermeloSphere",
 ]

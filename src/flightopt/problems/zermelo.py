@@ -68,6 +68,9 @@ class Zermelo:
         Where the vehicle starts, m.
     target : Point
         Where it must arrive, m.
+    obstacles : tuple of Circle or Polygon
+        No-fly zones (`flightopt.Circle`, `flightopt.Polygon` placed by `Point`) the path
+        must stay out of; default none.
 
     Raises
     ------
@@ -101,6 +104,7 @@ class Zermelo:
     wind: WindField
     start: Point
     target: Point
+    obstacles: tuple = ()
 
     kind: ClassVar[str] = "zermelo"
     QUANTITIES: ClassVar[dict[str, str]] = {
@@ -115,6 +119,9 @@ class Zermelo:
             raise InvalidInputError("wind", "must be a wind field", self.wind)
         self.start.validate("start")
         self.target.validate("target")
+        from .obstacles import validate_obstacles  # obstacles places zones by Point/LatLon
+
+        object.__setattr__(self, "obstacles", validate_obstacles(self.obstacles, False))
 
     @property
     def distance(self) -> float:

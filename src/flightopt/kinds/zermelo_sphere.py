@@ -1,0 +1,16 @@
+"""Zermelo navigation on the sphere: the fastest route on the Earth through a wind field
+(`[frame] kind = "sphere"` of a ``problem = "zermelo"`` scenario)."""
+
+from ._kind import MethodEntry, ProblemKind
+
+KIND = ProblemKind(
+    name="zermelo-sphere",
+    summary="Zermelo navigation on the sphere: the fastest route through winds on the Earth",
+    problem="flightopt.problems.zermelo_sphere:ZermeloSphere",
+    methods=(MethodEntry("shooting", "flightopt.solvers.shooting.zermelo"),),
+    verifier="flightopt.verification.zermelo_sphere:verify",
+    scenario="flightopt.io.scenario_zermelo",
+    scenario_name="zermelo",
+    figure="zermelo",
+    examples=(),
+)
