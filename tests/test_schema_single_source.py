@@ -22,7 +22,7 @@ import pytest
 import flightopt.io
 from flightopt import kinds
 from flightopt.errors import FlightoptError, InvalidInputError
-from flightopt.io._schema import REQUIRED, Key, Variant
+from flightopt.io._schema import REQUIRED, Key, Tables, Variant
 from flightopt.io.scenario import from_dict
 from flightopt.models.wind import Uniform
 from flightopt.problems._fields import declaration, declared
@@ -33,7 +33,10 @@ from flightopt.problems.goddard import Goddard
 from flightopt.problems.landing import Environment, InitialState, SoftLanding, Vehicle
 from flightopt.problems.max_range import MaxRange
 from flightopt.problems.vertical_ascent import VerticalAscent
+from flightopt.models.wind_sphere import SolidBodyRotation
+from flightopt.problems.obstacles import Circle
 from flightopt.problems.zermelo import Point, Zermelo
+from flightopt.problems.zermelo_sphere import LatLon, ZermeloSphere
 from sweep_helpers import write_sweep
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
@@ -49,6 +52,8 @@ def _keys(module: str):
     are named ``section[option].key``."""
     schema = importlib.import_module(f"flightopt.io.{module}").SCHEMA
     for section, keys in schema.items():
+        if isinstance(keys, Tables):  # a list of tables: its item's keys, as a variant's
+            section, keys = f"{section}[]", keys.item
         if isinstance(keys, Variant):
             for option, option_keys in keys.options.items():
                 for key, spec in option_keys.items():
@@ -74,6 +79,13 @@ OVERRIDDEN = {
     ("scenario_evasion", "target.y"): None,
     ("scenario_evasion", "sensor.x"): _SENSOR.x,  # the default sensor, a Point
     ("scenario_evasion", "sensor.y"): _SENSOR.y,
+    # the place keys of a Zermelo scenario: x, y on the plane or lat, lon on the sphere
+    **{
+        ("scenario_zermelo", f"{section}.{key}"): None
+        for section in ("start", "target", "obstacles[][circle]")
+        for key in ("x", "y", "lat", "lon")
+    },
+    ("scenario_zermelo", "frame.radius"): None,  # the sphere's default, on the sphere only
 }
 """The keys whose default is not their field's, and what it is instead."""
 
@@ -92,6 +104,12 @@ FILE_ONLY = {
         "wind[grid].file",
         "wind[grid].u",
         "wind[grid].v",
+        "wind[grid].level",
+        "wind[grid].member",
+        "wind[solid-body-rotation].equatorial_speed",
+        "frame.kind",
+        "start.time",
+        "obstacles[][polygon].points",
     },
 }
 """The keys no dataclass field states: ν in degrees (the field `nu` is in radians), the
@@ -147,6 +165,7 @@ def _builders():
     vehicle = Vehicle(1000.0, 1000.0, 50.0)
     start = InitialState(1000.0)
     zermelo = Zermelo(1.0, Uniform(), Point(0.0, 0.0), Point(1.0, 0.0))
+    sphere = ZermeloSphere(1.0, SolidBodyRotation(0.0), LatLon(0.0, 0.0), LatLon(1.0, 0.0))
     evasion = Evasion(Point(50.0, 0.0), Point(-60.0, 180.0), 4.0, 0.2, mode="general")
     descent = DescentStart(0.0, 1000.0, 0.0, -20.0)
     return {
@@ -160,6 +179,11 @@ def _builders():
         ),
         Point: lambda **kw: dataclasses.replace(Point(1.0, 2.0), **kw).validate("point"),
         Zermelo: lambda **kw: dataclasses.replace(zermelo, **kw),
+        ZermeloSphere: lambda **kw: dataclasses.replace(sphere, **kw),
+        LatLon: lambda **kw: dataclasses.replace(LatLon(1.0, 2.0), **kw).validate("place"),
+        Circle: lambda **kw: dataclasses.replace(Circle(Point(0.0, 0.0), 1.0), **kw).validate(
+            "circle"
+        ),
         Evasion: lambda **kw: dataclasses.replace(evasion, **kw),
         DescentStart: lambda **kw: PoweredDescent(
             Vehicle(1000.0, 2000.0, 20.0, 600.0), dataclasses.replace(descent, **kw)

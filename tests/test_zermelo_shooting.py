@@ -126,7 +126,7 @@ def test_target_outside_the_grid_is_infeasible():
         (
             'model = "tornado"',
             'wind.model: unknown; one of "uniform", "linear-shear", '
-            '"rankine-vortex", "expression", "grid" (got \'tornado\')',
+            '"rankine-vortex", "expression", "grid", "solid-body-rotation" (got \'tornado\')',
         ),
         ('model = "expression"\nu = "z * x"', "wind.u: unknown name 'z'"),
         ('model = "expression"\nu = "x +"', "wind.u: "),

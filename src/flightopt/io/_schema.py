@@ -114,6 +114,26 @@ class Variant:
         return {self.selector: Key(REQUIRED), **self.options[choice]}
 
 
+@dataclass(frozen=True)
+class Tables:
+    """A section that is a list of tables (``[[obstacles]]``), each of the `item` form."""
+
+    item: Variant
+    limit: int = 1000
+    """At most this many tables (each one is a constraint some solver must handle)."""
+
+
+def tables(name: str, given: Any, spec: Tables) -> list[dict[str, Any]]:
+    """Each table of the list section `name` checked against `spec.item`."""
+    if given is None:
+        return []
+    if not isinstance(given, list):
+        raise InvalidInputError(name, f"must be a list of tables ([[{name}]])", given)
+    if len(given) > spec.limit:
+        raise InvalidInputError(name, f"at most {spec.limit} tables", len(given))
+    return [section(f"{name}[{i}]", item, spec.item) for i, item in enumerate(given)]
+
+
 def unknown(key: str, allowed: list[str]) -> InvalidInputError:
     name = key.rsplit(".", 1)[-1]
     near = difflib.get_close_matches(name, allowed, n=1)
@@ -135,7 +155,9 @@ def convert(dotted: str, value: Any, spec: Key) -> Any:
     return value
 
 
-def section(name: str, given: Any, keys: dict[str, Key] | Variant) -> dict[str, Any]:
+def section(name: str, given: Any, keys: dict[str, Key] | Variant | Tables) -> Any:
+    if isinstance(keys, Tables):
+        return tables(name, given, keys)
     if given is None:
         given = {}
     if not isinstance(given, dict):

@@ -35,7 +35,7 @@ import numpy as np
 
 from ..errors import FlightoptError, InvalidInputError
 from ..io import scenario as scenario_io
-from ..io._schema import TOP, Key, Variant, convert, unknown
+from ..io._schema import TOP, Key, Tables, Variant, convert, unknown
 from ..problems import _validate as check
 
 COMBINE = ("product", "zip")
@@ -175,6 +175,8 @@ def _schema_key(base: dict[str, Any], name: str) -> Key:
     if section not in schema or section == TOP:
         raise unknown(f"grid.{name}", [s for s in schema if s != TOP])
     keys = schema[section]
+    if isinstance(keys, Tables):
+        raise InvalidInputError(f"grid.{name}", f"[[{section}]] is a list of tables: not swept")
     if isinstance(keys, Variant):
         keys = keys.keys_for(f"grid.{section}", base.get(section) or {})
     if key not in keys:
