@@ -192,8 +192,9 @@ def _obstacle(name: str, keys: dict[str, Any], sphere: bool) -> Circle | Polygon
 
 
 def build(sections: dict[str, Any], base_dir: Path) -> Zermelo | ZermeloSphere:
-    sphere = sections["frame"]["kind"] == "sphere"
-    radius = sections["frame"]["radius"]
+    frame = sections["frame"]
+    sphere = checked("frame", {"kind": frame["kind"]}, SCHEMA["frame"])["kind"] == "sphere"
+    radius = frame["radius"]  # checked by ZermeloSphere
     if radius is not None and not sphere:
         raise InvalidInputError("frame.radius", 'applies on the sphere (kind = "sphere")')
     start_time = sections["start"].get("time")

@@ -8,9 +8,11 @@ flight's start),
 - ``gradient(lat, lon, t)`` → (∂u/∂φ, ∂u/∂λ, ∂v/∂φ, ∂v/∂λ), m/s per radian;
 - ``velocity_and_gradient(lat, lon, t)`` → all six in one call;
 
-and ``time_dependent``. A field known only on part of the sphere or for part of the time
-(a forecast) also has ``contains(lat, lon)`` and ``time_range`` (t_first, t_last), and holds
-its edge values beyond them, so that an integrator may step past an edge; the solvers
+and ``time_dependent``, and the class attribute ``on_sphere = True``, which tells it
+from a planar field with the same methods (`is_sphere_wind`). A field known only on
+part of the sphere or for part of the time (a forecast) also has ``contains(lat, lon)``
+and ``time_range`` (t_first, t_last), and holds its edge values beyond them, so that an
+integrator may step past an edge; the solvers
 and the verification refuse a route that leaves the field (`flightopt.solvers.shooting
 .zermelo_sphere`).
 
@@ -23,7 +25,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Protocol, runtime_checkable
+from typing import ClassVar, Protocol, runtime_checkable
 
 from . import _backend as B
 
@@ -43,6 +45,12 @@ class SphereWind(Protocol):
         """(∂u/∂φ, ∂u/∂λ, ∂v/∂φ, ∂v/∂λ), m/s per radian."""
 
 
+def is_sphere_wind(field: object) -> bool:
+    """Whether `field` is a wind on the sphere (a planar `WindField` has the same method
+    names, with x, y in m instead of latitude and longitude)."""
+    return isinstance(field, SphereWind) and getattr(field, "on_sphere", False) is True
+
+
 @dataclass(frozen=True)
 class SolidBodyRotation:
     """u = U cos φ, v = 0: the air turns with the sphere about its axis at Ω = U/R.
@@ -60,6 +68,7 @@ class SolidBodyRotation:
 
     equatorial_speed: float
     time_dependent: bool = field(default=False, init=False, repr=False)
+    on_sphere: ClassVar[bool] = True
 
     def velocity(self, lat, lon, t=0.0):
         return self.equatorial_speed * B.cos(lat), 0.0 * lat

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import ClassVar
 
 import casadi
 
@@ -47,6 +48,7 @@ class LatLonExpression:
     _velocity: Evaluator = field(init=False, repr=False, compare=False)
     _gradient: Evaluator = field(init=False, repr=False, compare=False)
     _both: Evaluator = field(init=False, repr=False, compare=False)
+    on_sphere: ClassVar[bool] = True
 
     def __post_init__(self) -> None:
         lat, lon, t = (casadi.SX.sym(name) for name in ("lat_rad", "lon_rad", "t"))

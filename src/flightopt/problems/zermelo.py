@@ -21,6 +21,7 @@ from typing import ClassVar
 from ..errors import InvalidInputError
 from ..models import _backend as B
 from ..models.wind import WindField
+from ..models.wind_sphere import is_sphere_wind
 from . import _validate as check
 from ._fields import check_fields, quantity
 
@@ -117,6 +118,13 @@ class Zermelo:
         check_fields(self)
         if not isinstance(self.wind, WindField):
             raise InvalidInputError("wind", "must be a wind field", self.wind)
+        if is_sphere_wind(self.wind):
+            raise InvalidInputError(
+                "wind",
+                "is a wind on the sphere (of latitude and longitude): solve it with "
+                "ZermeloSphere, or give a planar wind of x and y",
+                type(self.wind).__name__,
+            )
         self.start.validate("start")
         self.target.validate("target")
         from .obstacles import validate_obstacles  # obstacles places zones by Point/LatLon

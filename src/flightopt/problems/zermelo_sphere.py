@@ -29,7 +29,7 @@ from dataclasses import dataclass, field
 from typing import ClassVar
 
 from ..errors import InvalidInputError
-from ..models.wind_sphere import SphereWind
+from ..models.wind_sphere import SphereWind, is_sphere_wind
 from . import _validate as check
 from ._fields import check_fields, quantity
 
@@ -147,7 +147,7 @@ class ZermeloSphere:
 
     def __post_init__(self) -> None:
         check_fields(self)
-        if not isinstance(self.wind, SphereWind):
+        if not is_sphere_wind(self.wind):
             raise InvalidInputError(
                 "wind",
                 "must be a wind on the sphere (u east, v north as functions of latitude "
