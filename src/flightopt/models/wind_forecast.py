@@ -41,6 +41,7 @@ from __future__ import annotations
 
 import bisect
 import math
+from typing import ClassVar
 
 import numpy as np
 from scipy.interpolate import RectBivariateSpline
@@ -239,6 +240,8 @@ class Forecast:
     path for an ODE right-hand side) or NumPy arrays (broadcast, arrays out); latitude and
     longitude in radians. CasADi symbols are not accepted.
     """
+
+    on_sphere: ClassVar[bool] = True  # a wind on the sphere (models.wind_sphere)
 
     def __init__(self, latitudes, longitudes, u, v, times=None, *, key: str = "wind") -> None:
         self.key = key
