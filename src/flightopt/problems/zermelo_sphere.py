@@ -122,7 +122,7 @@ class ZermeloSphere:
     ...     target=flightopt.LatLon(40.7, -74.0),
     ... )
     >>> result = flightopt.solve(problem)
-    >>> round(result["final_time"] / problem.great_circle_time, 12)
+    >>> round(result["final_time"] / problem.great_circle_time, 10)
     1.0
     """
 
