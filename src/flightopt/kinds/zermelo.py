@@ -1,6 +1,10 @@
 """Zermelo navigation: the minimum-time path through a wind field (MODELS.md §4)."""
 
-from ._kind import MethodEntry, ProblemKind
+from ._kind import MethodEntry, ProblemKind, collocation
+
+ROUTE = "flightopt.solvers.collocation.formulations.zermelo_route"
+"""The route round no-fly zones (`obstacles`): collocation, then the exact chain of
+extremals and boundary arcs."""
 
 KIND = ProblemKind(
     name="zermelo",
@@ -9,6 +13,7 @@ KIND = ProblemKind(
     methods=(
         MethodEntry("closed-form", "flightopt.solvers.closed_form.zermelo"),
         MethodEntry("shooting", "flightopt.solvers.shooting.zermelo"),
+        *collocation(ROUTE),
     ),
     verifier="flightopt.verification.zermelo:verify",
     scenario="flightopt.io.scenario_zermelo",

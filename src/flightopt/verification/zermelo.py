@@ -2,7 +2,8 @@
 
 The solution's heading law β(t) (`Result.control_laws["heading"]`) is flown through the
 wind with `solve_ivp` (`_flight.fly`) from the start for the claimed final time; the miss
-distance to the target must be within 1e-8 of the problem's length scale. Only position
+distance to the target must be within 1e-8 of the problem's length scale, and the
+flown path must keep out of every no-fly zone (`obstacles.entered`). Only position
 is integrated here: the steering equation the solvers used plays no part. A flight that
 cannot be integrated (solve_ivp gives up, the path leaves a gridded wind) fails.
 """
@@ -16,6 +17,7 @@ import numpy as np
 from ..problems.zermelo import Zermelo
 from ..result import Result, Trajectory, Verification
 from ._flight import Arc, FlightFailed, fly
+from .obstacles import check_zones
 
 RTOL = 1e-12
 ATOL = 1e-12
@@ -52,6 +54,7 @@ def verify(problem: Zermelo, result: Result) -> Verification:
         states={"x": xs, "y": ys},
         controls={"heading": np.array([float(heading(s)) for s in t])},
     )
+    errors = {"miss_distance": miss}
     passed = miss <= tol["miss_distance"]
     message = (
         f"re-simulated path ends {miss:.2g} from the target"
@@ -59,6 +62,7 @@ def verify(problem: Zermelo, result: Result) -> Verification:
         else f"re-simulation of the heading misses the target by {miss:.3g} > "
         f"{tol['miss_distance']:.3g}"
     )
-    return Verification(
-        passed, {"miss_distance": miss}, tol, message, f"solve_ivp {METHOD}", trajectory
-    )
+    entry = check_zones(problem, flight.arcs[0], T, errors, tol)
+    if entry is not None:
+        passed, message = False, entry if passed else f"{message}; {entry}"
+    return Verification(passed, errors, tol, message, f"solve_ivp {METHOD}", trajectory)

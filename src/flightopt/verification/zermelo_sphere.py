@@ -5,7 +5,8 @@ flown with `solve_ivp` from the start for the claimed final time, through the po
 equations only, in Cartesian form (the unit position s; ṡ = (V d(ψ) + w)/R with d =
 sin ψ e + cos ψ n along the local east e and north n): the steering law the solver
 integrated plays no part. The great-circle distance from the end to the target must be
-within 1e-8 of the route's length (at least 1 m). A route that needs the wind after the
+within 1e-8 of the route's length (at least 1 m), and the flown route must keep out of
+every no-fly zone (`obstacles.entered`). A route that needs the wind after the
 forecast's last valid time, or outside its area, fails.
 """
 
@@ -18,6 +19,7 @@ import numpy as np
 from ..problems.zermelo_sphere import ZermeloSphere
 from ..result import Result, Trajectory, Verification
 from ._flight import Arc, FlightFailed, fly
+from .obstacles import check_zones
 
 RTOL = 1e-12
 ATOL = 1e-12
@@ -102,6 +104,7 @@ def verify(problem: ZermeloSphere, result: Result) -> Verification:
         states={"lat": lat, "lon": lon},
         controls={"heading": np.array([float(heading(s)) for s in t])},
     )
+    errors = {"miss_distance": miss}
     passed = miss <= tol["miss_distance"]
     message = (
         f"re-simulated route ends {miss:.2g} m from the target"
@@ -109,6 +112,7 @@ def verify(problem: ZermeloSphere, result: Result) -> Verification:
         else f"re-simulation of the heading misses the target by {miss:.3g} m > "
         f"{tol['miss_distance']:.3g} m"
     )
-    return Verification(
-        passed, {"miss_distance": miss}, tol, message, f"solve_ivp {METHOD}", trajectory
-    )
+    entry = check_zones(problem, flight.arcs[0], T, errors, tol)
+    if entry is not None:
+        passed, message = False, entry if passed else f"{message}; {entry}"
+    return Verification(passed, errors, tol, message, f"solve_ivp {METHOD}", trajectory)
