@@ -40,6 +40,12 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument("--plot", metavar="PNG", help="write a figure of the trajectory")
     s.add_argument("--path", metavar="CSV", help="write the trajectory samples as CSV")
     s.add_argument("--report", metavar="HTML", help="write a self-contained HTML report")
+    s.add_argument(
+        "--isochrones",
+        action="store_true",
+        help="draw the fronts of the extremal field at regular times on --plot and --report "
+        "(Zermelo problems)",
+    )
     g = sub.add_parser(
         "region", help="the existence region of the constant-speed evasion problem (seed 003)"
     )
@@ -77,6 +83,8 @@ def _solve(args) -> int:
         scenario = scenario_io.load(args.scenario)
     except FlightoptError as exc:
         raise FlightoptError(f"{args.scenario}: {exc}") from None
+    if args.isochrones:
+        _check_isochrones(scenario, args)
     options = dict(scenario.options)
     if args.intervals is not None:
         if not 2 <= args.intervals <= scenario_io.MAX_INTERVALS:
@@ -96,7 +104,8 @@ def _solve(args) -> int:
         else:
             from .plotting import figure
 
-            _write_figure(figure(result, scenario.problem, scenario.title), args.plot)
+            fig = figure(result, scenario.problem, scenario.title, isochrones=args.isochrones)
+            _write_figure(fig, args.plot)
             if not args.json:
                 print(f"figure written to {args.plot}")
     if args.path:
@@ -107,6 +116,20 @@ def _solve(args) -> int:
 
             _write_text(trajectory_csv(result.trajectory), args.path, "--path")
     return result.status.exit_code
+
+
+def _check_isochrones(scenario, args) -> None:
+    """--isochrones draws on a Zermelo problem's --plot or --report, or is an error."""
+    from .kinds import KINDS
+
+    kind = getattr(scenario.problem, "kind", "")
+    if kind not in KINDS or KINDS[kind].figure != "zermelo":
+        raise FlightoptError(
+            "--isochrones applies to Zermelo navigation only (it draws the fronts of its "
+            f"extremals); {args.scenario} is a {kind or 'different'} problem"
+        )
+    if not (args.plot or args.report):
+        raise FlightoptError("--isochrones draws on a figure: give --plot PNG or --report HTML")
 
 
 def _write_text(text: str, path: str, option: str) -> None:
@@ -165,7 +188,8 @@ def _report(args) -> int:
 def _solve_report(document, result, scenario, args) -> None:
     from .reporting.result_report import result_report
 
-    _write_text(result_report(document, result, scenario), args.report, "--report")
+    report = result_report(document, result, scenario, isochrones=args.isochrones)
+    _write_text(report, args.report, "--report")
     if not args.json:
         print(f"report written to {args.report}")
 

@@ -3,6 +3,8 @@ caller saves them. The Agg canvas is used, so no display is needed."""
 
 from __future__ import annotations
 
+from functools import partial
+
 from matplotlib.figure import Figure
 
 from ..result import Result
@@ -13,16 +15,23 @@ from .trajectory import trajectory_figure
 from .zermelo import zermelo_figure
 
 
-def figure(result: Result, problem, title: str = "") -> Figure:
+def figure(result: Result, problem, title: str = "", *, isochrones: bool = False) -> Figure:
     """The standard figure for `result` of `problem`, whatever its kind: a collocation
-    answer shows its states, controls, costates and switching functions."""
+    answer shows its states, controls, costates and switching functions. `isochrones`
+    draws the fronts of the extremal field on a Zermelo figure (ValueError for another
+    figure)."""
+    if isochrones and figure_kind(result, problem) != "zermelo":
+        raise ValueError(
+            "isochrones are drawn on the Zermelo figure only, not on a "
+            f"{figure_kind(result, problem)} figure of {result.problem}"
+        )
     return draw(
         result,
         problem,
         title,
         evasion=evasion_figure,
         landing=landing_figure,
-        zermelo=zermelo_figure,
+        zermelo=partial(zermelo_figure, isochrones=isochrones),
         trajectory=trajectory_figure,
     )
 

@@ -14,12 +14,15 @@ from .html import render
 from .text import LABELS
 
 
-def result_report(data: dict[str, Any], result: Result | None = None, scenario=None) -> str:
+def result_report(
+    data: dict[str, Any], result: Result | None = None, scenario=None, *, isochrones: bool = False
+) -> str:
     """One self-contained HTML page for the result JSON `data` (`output.result_document`).
 
     `result` and `scenario` are what `data` was made from when the caller has them (after
     a solve); otherwise they are rebuilt from `data`, so a saved JSON gives the same
-    page. The numbers shown are those of `data`."""
+    page. The numbers shown are those of `data`. `isochrones` adds the Zermelo figure
+    with the fronts of the extremal field."""
     result_json.check(data)
     notes = []
     if result is None:
@@ -41,7 +44,7 @@ def result_report(data: dict[str, Any], result: Result | None = None, scenario=N
         structured=_structured(data),
         scenario=_scenario(data),
         parameters=json.dumps(data.get("parameters"), indent=2, ensure_ascii=False),
-        figures=result_figures(result, problem, title, "figure"),
+        figures=result_figures(result, problem, title, "figure", isochrones=isochrones),
         notes=notes,
     )
 
