@@ -22,6 +22,11 @@ METHOD = "closed-form"
 
 
 def applies(problem: Zermelo) -> str | None:
+    if problem.obstacles:
+        return (
+            "the problem has no-fly zones (obstacles), which the closed form ignores; "
+            "method 'collocation' keeps out of them"
+        )
     if isinstance(problem.wind, LinearShear):
         return None
     return f"the closed form covers the linear shear wind only, not {type(problem.wind).__name__}"
