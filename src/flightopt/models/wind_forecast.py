@@ -316,6 +316,24 @@ class Forecast:
         )
         self._tx, self._ty = tx.tolist(), ty.tolist()
         self._ix, self._iy = tx.size - 5, ty.size - 5  # the last knot spans
+        self._blocks: dict[tuple[int, int, int], tuple[list[float], list[float] | None]] = {}
+        """(time slice, lat span, lon span) → the 2 × 4 × 4 coefficients of u and v there
+        as a flat list, and their change to the next slice: filled as the float path
+        meets the cells (a route crosses a few dozen), so that it slices no arrays."""
+
+    def _block(self, k: int, i: int, j: int) -> tuple[list[float], list[float] | None]:
+        key = (k, i, j)
+        found = self._blocks.get(key)
+        if found is None:
+            rows, cols = slice(i - 3, i + 1), slice(j - 3, j + 1)
+            here = self._coefficients[k, :, rows, cols]
+            if k + 1 < len(self._coefficients):
+                step = (self._coefficients[k + 1, :, rows, cols] - here).ravel().tolist()
+                found = (here.ravel().tolist(), step)
+            else:
+                found = (here.ravel().tolist(), None)
+            self._blocks[key] = found
+        return found
 
     def __reduce__(self):
         """Pickle the samples, not the splines (rebuilt on loading; for multiprocessing)."""
@@ -393,27 +411,28 @@ class Forecast:
         a0, a1, a2, a3, da0, da1, da2, da3 = _cubic(tx, i, phi)
         b0, b1, b2, b3, db0, db1, db2, db3 = _cubic(ty, j, lam)
         times = self._time_list
-        rows, cols = slice(i - 3, i + 1), slice(j - 3, j + 1)
         if times is None or t <= times[0]:
-            block = self._coefficients[0, :, rows, cols]
+            c = self._block(0, i, j)[0]
         elif t >= times[-1]:
-            block = self._coefficients[-1, :, rows, cols]
+            c = self._block(len(times) - 1, i, j)[0]
         else:  # linear in time: the two slices' coefficients blended, then one sum
             k = bisect.bisect_right(times, t) - 1
             w = (t - times[k]) / (times[k + 1] - times[k])
-            pair = self._coefficients[k : k + 2, :, rows, cols]
-            block = pair[0] + w * (pair[1] - pair[0])
+            here, step = self._block(k, i, j)
+            c = [x + w * y for x, y in zip(here, step or (), strict=True)]
         out = []
-        for r0, r1, r2, r3 in block.tolist():  # u, then v
+        for o in (0, 16):  # u, then v; r_ab: row (latitude) a, column (longitude) b
+            r00, r01, r02, r03, r10, r11, r12, r13 = c[o : o + 8]
+            r20, r21, r22, r23, r30, r31, r32, r33 = c[o + 8 : o + 16]
             # along the latitude: the value and its derivative, for each of the 4 columns
-            s0 = a0 * r0[0] + a1 * r1[0] + a2 * r2[0] + a3 * r3[0]
-            s1 = a0 * r0[1] + a1 * r1[1] + a2 * r2[1] + a3 * r3[1]
-            s2 = a0 * r0[2] + a1 * r1[2] + a2 * r2[2] + a3 * r3[2]
-            s3 = a0 * r0[3] + a1 * r1[3] + a2 * r2[3] + a3 * r3[3]
-            e0 = da0 * r0[0] + da1 * r1[0] + da2 * r2[0] + da3 * r3[0]
-            e1 = da0 * r0[1] + da1 * r1[1] + da2 * r2[1] + da3 * r3[1]
-            e2 = da0 * r0[2] + da1 * r1[2] + da2 * r2[2] + da3 * r3[2]
-            e3 = da0 * r0[3] + da1 * r1[3] + da2 * r2[3] + da3 * r3[3]
+            s0 = a0 * r00 + a1 * r10 + a2 * r20 + a3 * r30
+            s1 = a0 * r01 + a1 * r11 + a2 * r21 + a3 * r31
+            s2 = a0 * r02 + a1 * r12 + a2 * r22 + a3 * r32
+            s3 = a0 * r03 + a1 * r13 + a2 * r23 + a3 * r33
+            e0 = da0 * r00 + da1 * r10 + da2 * r20 + da3 * r30
+            e1 = da0 * r01 + da1 * r11 + da2 * r21 + da3 * r31
+            e2 = da0 * r02 + da1 * r12 + da2 * r22 + da3 * r32
+            e3 = da0 * r03 + da1 * r13 + da2 * r23 + da3 * r33
             out.append(b0 * s0 + b1 * s1 + b2 * s2 + b3 * s3)
             out.append(g_lat * (b0 * e0 + b1 * e1 + b2 * e2 + b3 * e3))
             out.append(g_lon * (db0 * s0 + db1 * s1 + db2 * s2 + db3 * s3))
