@@ -12,13 +12,21 @@ def figure_kind(result: Result, problem=None) -> str:
     ``soft-landing``, ``zermelo`` or ``trajectory``, every sample against time).
 
     A collocation answer is recognised by its raw solution or, for a result read back
-    from JSON (which has none), by its method. The evasion and Zermelo figures draw the
+    from JSON (which has none), by its method; a Zermelo route is drawn as a route
+    whatever its method. The evasion and Zermelo figures draw the
     problem (sensor, wind), so without it they fall back to ``trajectory``; so does the
     landing figure for a trajectory without altitude."""
     traj = result.trajectory
+    style = kinds.KINDS[result.problem].figure if result.problem in kinds.KINDS else "trajectory"
+    path = traj is not None and (
+        {"x", "y"} <= set(traj.states) or {"lat", "lon"} <= set(traj.states)
+    )
+    if style == "zermelo" and problem is not None and path:
+        # a route is drawn as a route, whichever method found it (the route round no-fly
+        # zones comes from a collocation)
+        return style
     if result.solution is not None or result.method in {name for name, _ in kinds.TRANSCRIPTIONS}:
         return "collocation"
-    style = kinds.KINDS[result.problem].figure if result.problem in kinds.KINDS else "trajectory"
     if style in ("evasion", "zermelo") and problem is not None:
         return style
     if style == "soft-landing" and traj is not None and "altitude" in traj.states:

@@ -29,7 +29,7 @@ def zermelo_figure(result: Result, problem, title: str = "", isochrones: bool = 
     grid = data.wind_grid(result, problem, around=around)
     if grid is None and around is not None:  # a gridded wind: the path's box only
         grid = data.wind_grid(result, problem)
-    if grid is not None:
+    if grid is not None and np.any(np.hypot(grid[2], grid[3]) > 0):  # still air: no arrows
         ax.quiver(*grid, color="0.6", width=0.002, label="wind at t = 0")
     if sphere:
         x, y = data.map_path(result)
@@ -42,6 +42,9 @@ def zermelo_figure(result: Result, problem, title: str = "", isochrones: bool = 
         x, y = traj["x"], traj["y"]
         start, target = (problem.start.x, problem.start.y), (problem.target.x, problem.target.y)
     _draw_fronts(ax, fronts, start, 1.0 / data.map_aspect(y) if sphere else 1.0)
+    for i, (zx, zy) in enumerate(data.zones(problem, float(x[0]))):
+        label = "no-fly zone" if i == 0 else None
+        ax.fill(zx, zy, facecolor="C3", alpha=0.18, edgecolor="C3", lw=1.0, label=label)
     ax.plot(x, y, color="C0", lw=2, label="minimum-time path")
     ax.plot(*start, "o", color="C2", ms=8, label="start")
     ax.plot(*target, "*", color="C3", ms=12, label="target")

@@ -116,6 +116,58 @@ def great_circle(problem, reference: float, points: int = 200):
     return lon - lon[0] + float(near(lon[0], reference)), lat
 
 
+def _slerp(a: np.ndarray, b: np.ndarray, points: int) -> np.ndarray:
+    """Unit vectors along the great-circle arc from a to b."""
+    angle = math.atan2(float(np.linalg.norm(np.cross(a, b))), float(a @ b))
+    if math.sin(angle) < 1e-12:
+        return np.array([a, b])
+    f = np.linspace(0.0, 1.0, points)[:, None]
+    return (np.sin((1 - f) * angle) * a + np.sin(f * angle) * b) / math.sin(angle)
+
+
+def _lon_lat(s: np.ndarray, reference: float) -> tuple[np.ndarray, np.ndarray]:
+    lat = np.degrees(np.arctan2(s[:, 2], np.hypot(s[:, 0], s[:, 1])))
+    lon = np.degrees(np.unwrap(np.arctan2(s[:, 1], s[:, 0])))
+    return lon - lon[0] + float(near(lon[0], reference)), lat
+
+
+def zones(problem, reference: float = 0.0, points: int = 180) -> list[tuple[np.ndarray, ...]]:
+    """The outline (x, y) of every no-fly zone, closed: on the plane in m; on the sphere
+    (lon, lat) in deg near `reference`, a circle as the small circle at its radius along
+    the surface and a polygon's edges as great-circle arcs."""
+    from ..problems.obstacles import Circle
+
+    out = []
+    sphere = on_sphere(problem)
+    for zone in getattr(problem, "obstacles", ()):
+        if isinstance(zone, Circle) and not sphere:
+            a = np.linspace(0.0, 2 * math.pi, points)
+            c = zone.centre
+            out.append((c.x + zone.radius * np.cos(a), c.y + zone.radius * np.sin(a)))
+        elif isinstance(zone, Circle):
+            centre = np.array(zone.centre.unit_vector())
+            east = np.cross([0.0, 0.0, 1.0], centre)
+            if np.linalg.norm(east) < 1e-12:  # centred on a pole
+                east = np.array([0.0, 1.0, 0.0])
+            east /= np.linalg.norm(east)
+            north = np.cross(centre, east)
+            rho = zone.radius / problem.radius
+            a = np.linspace(0.0, 2 * math.pi, points)[:, None]
+            s = math.cos(rho) * centre + math.sin(rho) * (np.cos(a) * north + np.sin(a) * east)
+            out.append(_lon_lat(s, reference))
+        elif not sphere:
+            xs = [p.x for p in zone.points]
+            ys = [p.y for p in zone.points]
+            out.append((np.array([*xs, xs[0]]), np.array([*ys, ys[0]])))
+        else:
+            corners = [np.array(p.unit_vector()) for p in zone.points]
+            arcs = [
+                _slerp(a, b, 24) for a, b in zip(corners, [*corners[1:], corners[0]], strict=True)
+            ]
+            out.append(_lon_lat(np.concatenate(arcs), reference))
+    return out
+
+
 # -- isochrones -------------------------------------------------------------------------
 
 
