@@ -67,3 +67,17 @@ def test_sweep_benchmark_quick_run():
     assert out.returncode == 0, out.stderr
     assert out.stdout.count("rows read back 90,000") == 2
     assert out.stdout.count("tables identical: True") == 2
+
+
+@pytest.mark.slow
+def test_zermelo_sphere_benchmark_quick_run_finds_no_shooting_failure():
+    out = subprocess.run(
+        [sys.executable, str(ROOT / "bench" / "zermelo_sphere.py"), "--quick"],
+        capture_output=True,
+        text=True,
+        timeout=GUARD,
+    )
+    assert out.returncode == 0, out.stderr
+    line = next(x for x in out.stdout.splitlines() if x.startswith("- shooting failures:"))
+    assert int(line.split(":")[1].split()[0]) == 0, line  # shooting failed on no problem
+    assert "forecast route (Ponta Delgada → Dublin, 500 hPa)" in out.stdout
