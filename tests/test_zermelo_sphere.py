@@ -223,3 +223,20 @@ def test_bad_sphere_scenarios_are_clear_errors(change, message):
 def test_a_planar_wind_is_refused_on_the_sphere():
     with pytest.raises(InvalidInputError, match="must be a wind on the sphere"):
         ZermeloSphere(10.0, flightopt.wind.Uniform(1.0, 0.0), LatLon(0, 0), LatLon(1, 1))
+
+
+def test_the_readme_forecast_route_is_the_one_computed():
+    """The numbers README.md quotes for examples/zermelo_forecast.toml."""
+    from pathlib import Path
+
+    from flightopt.io.scenario import load
+
+    root = Path(__file__).resolve().parents[1]
+    readme = (root / "README.md").read_text(encoding="utf-8")
+    problem = load(root / "examples" / "zermelo_forecast.toml").problem
+    result = flightopt.solve(problem)
+    assert result.success, result.message
+    assert f"final time             {result['final_time']:.6f} s" in readme
+    assert f"initial heading deg       {result['initial_heading_deg']:.6f} deg" in readme
+    assert f"takes {result['final_time'] / 3600:.2f} h through the forecast" in readme
+    assert f"against {problem.great_circle_time / 3600:.2f} h" in readme
