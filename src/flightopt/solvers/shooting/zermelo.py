@@ -1,16 +1,25 @@
 """Zermelo navigation by indirect shooting, for any smooth (possibly time-varying) wind.
 
-An extremal is fixed by its initial heading β0: integrate (x, y, β) with the steering
-equation (`Zermelo.extremal_rhs`). Rather than guessing (β0, T) and hoping Newton's
-method converges (the seed's FindRoot), sample a fan of initial headings around the
-circle and follow each extremal to its closest approaches to the target. The signed miss
-at the k-th closest approach, m_k(β0) = (ṙ × (r − r_T))/|ṙ|, is continuous in β0 and
-changes sign where an extremal passes through the target: every sign change between
-neighbouring fan headings brackets a hitting extremal, which Brent's method refines in
-β0 alone (T is the time of that closest approach). The fastest hit is the answer;
-none within the time horizon means the target is not reached (infeasible).
+An extremal is fixed by its initial heading β0: integrate the state with the steering
+equation (`zermelo_geometry`). Rather than guessing (β0, T) and hoping Newton's method
+converges (the seed's FindRoot), sample a fan of initial headings around the circle and
+follow each extremal to all its closest approaches to the target within a time window.
+The signed miss at a closest approach, m(β0) = (ṙ × (r − r_T))/|ṙ|, is continuous in β0
+as long as that approach is followed by continuity (`zermelo_fan`), and changes sign
+where an extremal passes through the target: a sign change between neighbouring
+headings brackets a hitting extremal, which Brent's method refines in β0 alone (T is the
+time of that closest approach). Where neighbouring extremals disagree — an approach near
+the target on one has no partner on the other — the fan is refined there
+(`zermelo_fan_search`), until it agrees everywhere before the fastest hit so far.
 
-Some fifty extremals are flown a solve, so they are flown by `dop853.integrate`:
+The candidates are found at a loose tolerance, then refined at rtol 1e-12 in time
+order until one hits the target to its tolerance: 1e-9 of the length scale, or more
+where the miss is so sensitive to the heading that the last representable digits of β0
+and the integration's rounding move it by more (`_tolerance`). The fastest hit is the
+answer. None within the window doubles the window, up to HORIZON × the still-air time;
+none then means the target is not reached (infeasible).
+
+Hundreds of extremals are flown a solve, so they are flown by `dop853.integrate`:
 `solve_ivp`'s DOP853, step for step, on plain floats, with the wind's velocity and
 gradient from one fused evaluation (`zermelo_flight`), about five times faster than
 `solve_ivp` on this three-state system.
@@ -22,20 +31,20 @@ import math
 import time
 
 import numpy as np
-from scipy.optimize import brentq
 
-from ...errors import FlightoptError
 from ...problems.zermelo import Zermelo
 from ...result import Result, Status, Trajectory
-from ._events import mark_event
 from .dop853 import integrate
+from .zermelo_fan import Fan
+from .zermelo_fan_search import Candidate, Search
 from .zermelo_geometry import geometry
 
 METHOD = "shooting"
 RTOL = 1e-12
 ATOL = 1e-12
 FAN = 36
-"""Initial headings sampled around the circle (10° apart)."""
+"""Initial headings first sampled around the circle (10° apart); the fan is refined
+where it needs to be, so that the answer does not depend on this number."""
 COARSE_RTOL = 1e-6
 COARSE_XTOL = 1e-7
 """The fan and a first root per bracket are found at this tolerance and to this width in
@@ -43,152 +52,138 @@ the heading (rad): enough to tell the extremals apart and to rank them."""
 FINE_XTOL = 1e-12
 """The final root in the heading (rad): the miss then moves by about 1e-12 of the
 distance, far inside the 1e-9 the hit must meet."""
+HIT = 1e-9
+"""A refined extremal hits the target if it passes within HIT × the length scale (the
+larger of the distance and 1 m), or within `_tolerance` where the miss is sensitive."""
+HEADING_NOISE = 1e-13
+"""The heading error (rad) that stands for the rounding of β0 and of the integration: a
+miss sensitive to the heading by dm/dβ0 is resolved to no better than this × dm/dβ0
+(seen: 2.8e4 m/rad, so 1.8e-9 m at best, in dabry's three-obstacle case)."""
+SLOPE_SPAN = 1e-10
+"""dm/dβ0 is measured over at least this heading step (rad), above the rounding noise."""
+VERIFY = 5e-9
+"""A sensitive hit's tolerance stays under this × the length scale, half the
+re-simulation's 1e-8: a looser hit would not verify."""
+WINDOW = 3.0
+"""The extremals are first flown for WINDOW × the still-air time distance/airspeed ..."""
 HORIZON = 10.0
-"""The extremals are followed for HORIZON × the still-air time distance/airspeed."""
-MAX_APPROACHES = 2
-"""Closest approaches followed per extremal: the fastest path may reach the target on
-an extremal's second approach (seen in the linear shear: following only the first
-missed the minimum for 3 of 32 start/target pairs, tests/test_zermelo_agree.py)."""
+"""... and, if no hit is found, for twice as long, up to HORIZON × the still-air time."""
+WITHIN = 0.1
+"""Two approaches of neighbouring headings continue each other if they are each other's
+nearest in time and this × the still-air time apart at most."""
+NEAR_TIES = 1e-5
+"""Candidates within this relative time of the fastest hit are refined too."""
 
 
 def applies(problem: Zermelo) -> str | None:
     return None
 
 
-class _Fan:
-    """Extremals from the start, integrated at a given tolerance, counting evaluations."""
+def _slope(record, root: float, miss: float) -> float:
+    """|dm/dβ0| at `root` from the evaluations of the root search, over ≥ SLOPE_SPAN."""
+    far = [(abs(h - root), m) for h, m in record if abs(h - root) >= SLOPE_SPAN and m == m]
+    if not far:
+        return 0.0
+    step, m = min(far)
+    return abs(m - miss) / step
 
-    def __init__(self, problem: Zermelo, horizon: float, rtol: float) -> None:
-        self.problem, self.horizon, self.rtol = problem, horizon, rtol
-        self.geometry = geometry(problem)
-        self.rhs = self.geometry.rhs
-        self._flights: list = []
-        self._seen: dict[float, tuple[list, object]] = {}
-        """misses and solution per heading: Brent's method ends on a heading it has
-        flown, and the answer's heading law comes from that same flight."""
-        closest, *domain = self.geometry.events
-        approach = mark_event(
-            lambda t, s, ds: closest(t, s, ds), terminal=MAX_APPROACHES, direction=1
-        )
-        self.events = [approach, *domain]
 
-    def extremal(self, heading0: float, t_end: float | None = None, dense: bool = False):
-        sol = integrate(
-            self.rhs,
-            (0.0, self.horizon if t_end is None else t_end),
-            self.geometry.initial(heading0),
-            rtol=self.rtol,
-            atol=self.rtol,
-            events=() if t_end is not None else self.events,
-            dense_output=dense,
-        )
-        self._flights.append(sol)
-        return sol
+def _tolerance(base: float, slope: float) -> float:
+    return max(base, min(VERIFY / HIT * base, slope * HEADING_NOISE))
 
-    @property
-    def nfev(self) -> int:
-        """Right-hand side evaluations so far, with those of dense outputs built since."""
-        return sum(flight.nfev for flight in self._flights)
 
-    def misses(self, heading0: float) -> list[tuple[float, float, float]]:
-        """(signed miss, time, distance) at each closest approach, in order."""
-        if heading0 in self._seen:
-            return self._seen[heading0][0]
-        try:
-            sol = self.extremal(heading0, dense=self.rtol == RTOL)
-        except FlightoptError:  # left the domain of the wind field
-            self._seen[heading0] = ([], None)
-            return []
-        out = []
-        for t, s in zip(
-            sol.t_events[0][:MAX_APPROACHES], sol.y_events[0][:MAX_APPROACHES], strict=False
+def _refine(c: Candidate, fine: Fan, within: float, base: float, still: float) -> None:
+    """Refine candidate `c` at the full tolerance, from a narrow bracket around its loose
+    root: set `c.accepted`, and `c.refined` = (T, β0, dense flight) if it hits."""
+    until = 1.25 * c.T + 0.25 * still  # the approach followed, not the whole window
+    c.accepted = False
+    if c.exact:
+        hit = fine.tracked(c.heading, c.T, within, until)
+        if hit is not None and hit.distance <= base:
+            c.accepted, c.refined = True, (hit.t, c.heading, fine.flight(c.heading))
+            return
+    h = c.heading
+    for width in (1e-6, 1e-4, 1e-2):
+        record: list = []
+        found = fine.root(h - width, h + width, c.T, c.T, FINE_XTOL, until, record)
+        if found is None:
+            continue
+        root, hit = found
+        if abs(hit.t - c.T) <= within and hit.distance <= _tolerance(
+            base, _slope(record, root, hit.miss)
         ):
-            miss = self.geometry.miss(t, s)
-            if miss is not None:  # None: a standstill, not an approach
-                out.append((miss[0], float(t), miss[1]))
-        self._seen[heading0] = (out, sol)
-        return out
-
-    def flight(self, heading0: float):
-        """The (dense) solution already flown from `heading0`, if any."""
-        return self._seen.get(heading0, (None, None))[1]
-
-    def root(self, a: float, b: float, k: int, xtol: float) -> float | None:
-        """The heading in [a, b] whose k-th closest approach hits the target."""
-
-        def miss(h):
-            m = self.misses(h)
-            return m[k][0] if len(m) > k else float("nan")
-
-        try:
-            return brentq(miss, a, b, xtol=xtol, rtol=8.9e-16, maxiter=100)
-        except ValueError:  # no sign change, or the k-th approach vanished in between
-            return None
+            c.accepted = True
+            c.refined = (hit.t, root % (2 * math.pi), fine.flight(root))
+        return
 
 
-def _brackets(fan: _Fan) -> list[tuple[float, float, int]]:
-    """(a, b, k): neighbouring fan headings whose k-th signed misses differ in sign."""
-    headings = np.linspace(0.0, 2 * math.pi, FAN, endpoint=False)
-    samples = [fan.misses(h) for h in headings]
-    out = []
-    for i in range(FAN):
-        a, b = headings[i], headings[(i + 1) % FAN] + (2 * math.pi if i == FAN - 1 else 0)
-        ma, mb = samples[i], samples[(i + 1) % FAN]
-        out += [(a, b, k) for k in range(min(len(ma), len(mb))) if ma[k][0] * mb[k][0] <= 0]
-    return out
+def _search(problem: Zermelo, window: float, refine_all: bool = False):
+    """(candidates, nfev()) of a fan flown to `window` (s): the fastest candidates refined
+    in time order until one hits (all of them with `refine_all`), the fan refined until
+    it agrees before the fastest hit."""
+    coarse = Fan(problem, window, COARSE_RTOL)
+    fine = Fan(problem, window, RTOL, dense=True)
+    still = coarse.geometry.still_time
+    within = WITHIN * still
+    search = Search(coarse, FAN, within, COARSE_XTOL)
+    base = HIT * max(coarse.geometry.distance, 1.0)
 
+    def cutoff() -> float:
+        found = search.candidates(refine_all)
+        return min((c.T for c in found if c.accepted is not False), default=window - within)
 
-def _hits(problem: Zermelo, horizon: float, tol: float, refine_all: bool = False):
-    """(T, β0, refined, flight) of the extremals through the target, the fastest ones
-    refined to full precision (with their dense solution); and a function that counts
-    the right-hand side evaluations (so far: a dense solution is built when first used).
-
-    The fan and a first root per bracket use a loose tolerance (COARSE_RTOL, COARSE_XTOL);
-    only candidates within 1e-5 of the fastest time are solved again at rtol 1e-12, from
-    a narrow bracket around the coarse root.
-    """
-    coarse = _Fan(problem, horizon, COARSE_RTOL)
-    candidates = []
-    for a, b, k in _brackets(coarse):
-        h = coarse.root(a, b, k, xtol=COARSE_XTOL)
-        if h is None:
-            continue
-        m = coarse.misses(h)
-        # A loose filter (the coarse flight is only good to ~1e-6 relative; spurious sign
-        # changes, where the k-th approach jumps, miss by a good fraction of the
-        # distance): the fine stage confirms every hit to `tol`.
-        if len(m) > k and m[k][2] <= 1e-3 * max(problem.distance, 1.0):
-            candidates.append((m[k][1], h, k))
-    fine = _Fan(problem, horizon, RTOL)
-    hits = []
-    best = min((c[0] for c in candidates), default=math.inf)
-    for T, h, k in sorted(candidates):
-        if T > best * (1 + 1e-5) and not refine_all:
-            hits.append((T, h % (2 * math.pi), False, None))
-            continue
-        for width in (1e-6, 1e-4, 1e-2):
-            root = fine.root(h - width, h + width, k, xtol=FINE_XTOL)
-            if root is not None:
-                m = fine.misses(root)
-                if len(m) > k and m[k][2] <= tol:
-                    hits.append((m[k][1], root % (2 * math.pi), True, fine.flight(root)))
+    while True:
+        search.refine(cutoff)
+        found = search.candidates(refine_all)
+        best = min((c.refined[0] for c in found if c.refined), default=math.inf)
+        todo = [c for c in found if c.accepted is None]
+        if not refine_all:
+            todo = [c for c in todo if c.T <= best * (1 + NEAR_TIES)]
+        if not todo:
+            return found, lambda: coarse.nfev + fine.nfev
+        for c in todo:  # fastest first
+            if not refine_all and c.T > best * (1 + NEAR_TIES):
                 break
-    return hits, lambda: coarse.nfev + fine.nfev
+            _refine(c, fine, within, base, still)
+            if c.refined:
+                best = min(best, c.refined[0])
+
+
+def _hits(problem: Zermelo, refine_all: bool = False):
+    """(hits, candidates, nfev()) with each hit (T, β0, dense flight), fastest first: the
+    window doubled from WINDOW to HORIZON × the still-air time until a hit is found (at
+    once the whole horizon with `refine_all`)."""
+    still = geometry(problem).still_time
+    window = (HORIZON if refine_all else min(WINDOW, HORIZON)) * still
+    counters = []
+    while True:
+        found, nfev = _search(problem, window, refine_all)
+        counters.append(nfev)
+        hits = sorted((c.refined for c in found if c.refined), key=lambda hit: hit[:2])
+        if hits or window >= HORIZON * still:
+            return hits, found, lambda: sum(n() for n in counters)
+        window = min(2 * window, HORIZON * still)
 
 
 def extremals(problem: Zermelo) -> list[tuple[float, float]]:
     """Every extremal through the target the fan finds, as (T, initial heading in rad),
     fastest first, each refined to full precision (for reports on local optima)."""
-    horizon = HORIZON * problem.distance / problem.airspeed
-    found, _ = _hits(problem, horizon, 1e-9 * max(problem.distance, 1.0), refine_all=True)
-    return sorted((T, h) for T, h, refined, _ in found if refined)
+    hits, _, _ = _hits(problem, refine_all=True)
+    return [(T, h) for T, h, _ in hits]
 
 
 def heading_law(problem: Zermelo, heading0: float, final_time: float):
     """β(t) along the extremal that sets out at `heading0`, for 0 ≤ t ≤ `final_time`."""
-    horizon = HORIZON * problem.distance / problem.airspeed
-    sol = _Fan(problem, horizon, RTOL).extremal(heading0, t_end=final_time, dense=True)
-    return lambda t: sol.sol(t)[2]
+    shape = geometry(problem)
+    sol = integrate(
+        shape.rhs,
+        (0.0, final_time),
+        shape.initial(heading0),
+        rtol=RTOL,
+        atol=RTOL,
+        dense_output=True,
+    )
+    return shape.heading_law(sol)
 
 
 def solve(problem: Zermelo) -> Result:
@@ -209,9 +204,8 @@ def solve(problem: Zermelo) -> Result:
     outside = shape.outside()
     if outside is not None:
         return Result(problem.kind, METHOD, Status.INFEASIBLE, outside, stats={})
-    horizon = HORIZON * d / problem.airspeed
-    found, nfev = _hits(problem, horizon, tol=1e-9 * max(d, 1.0))
-    hits = [(T, h, sol) for T, h, refined, sol in found if refined]
+    horizon = HORIZON * shape.still_time
+    hits, found, nfev = _hits(problem)
     stats = {"nfev": nfev(), "extremals": len(found)}
     if not hits:
         stats["wall_time"] = time.perf_counter() - start
