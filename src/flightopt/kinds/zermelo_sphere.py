@@ -19,5 +19,5 @@ KIND = ProblemKind(
     scenario="flightopt.io.scenario_zermelo",
     scenario_name="zermelo",
     figure="zermelo",
-    examples=("zermelo_forecast.toml",),
+    examples=("zermelo_forecast.toml", "zermelo_ash_cloud.toml"),
 )

@@ -76,6 +76,11 @@ NEAR_TIES = 1e-5
 
 
 def applies(problem: Zermelo) -> str | None:
+    if problem.obstacles:
+        return (
+            "the problem has no-fly zones (obstacles), which the extremals of the shooting "
+            "ignore; method 'collocation' keeps out of them"
+        )
     return None
 
 
@@ -209,15 +214,21 @@ def solve(problem: Zermelo) -> Result:
     stats = {"nfev": nfev(), "extremals": len(found)}
     if not hits:
         stats["wall_time"] = time.perf_counter() - start
-        return Result(
-            problem.kind,
-            METHOD,
-            Status.INFEASIBLE,
-            f"no extremal from the start reaches the target within {horizon:.4g} s "
-            f"({HORIZON:g}× the still-air time): the wind forbids the crossing, or "
-            "the target is out of the wind field's domain",
-            stats=stats,
-        )
+        time_range = getattr(problem.wind, "time_range", None)
+        if time_range is not None and time_range[1] < horizon:
+            why = (
+                f"no extremal from the start reaches the target before the forecast's last "
+                f"valid time, {time_range[1]:.6g} s after the start (the still-air time is "
+                f"{shape.still_time:.6g} s): use a longer forecast, an earlier start or a "
+                "faster vehicle"
+            )
+        else:
+            why = (
+                f"no extremal from the start reaches the target within {horizon:.4g} s "
+                f"({HORIZON:g}× the still-air time): the wind forbids the crossing, or "
+                "the target is out of the wind field's domain"
+            )
+        return Result(problem.kind, METHOD, Status.INFEASIBLE, why, stats=stats)
     final_time, _, sol = min(hits, key=lambda hit: hit[0])
     t = np.linspace(0.0, final_time, 400)
     states = sol.sol(t)
