@@ -16,8 +16,6 @@ from flightopt.models.wind import LinearShear, Uniform
 from flightopt.problems.zermelo import Point, Zermelo
 from flightopt.problems.zermelo_peer_cases import CASES
 from flightopt.solvers.shooting import zermelo as shooting
-from flightopt.solvers.shooting.zermelo_fan import Approach
-from flightopt.solvers.shooting.zermelo_fan_search import match
 
 SIZES = (36, 72, 144, 360)
 PEER = {case.id: case.problem for case in CASES}
@@ -30,14 +28,26 @@ def _solve(problem, size, monkeypatch):
     return result
 
 
-def test_approaches_pair_by_time_not_by_number():
-    """An extremal that gains an early approach keeps its later ones paired with the
-    neighbour's: by time, not by their number."""
-    a = [Approach(-0.9, 2.78, 0.9)]
-    b = [Approach(1.5, 1.0, 1.5), Approach(-2.1, 3.38, 2.1)]
-    pairs, lost_a, lost_b = match(a, b)
-    assert pairs == [(a[0], b[1])]
-    assert lost_a == [] and lost_b == [b[0]]
+@pytest.mark.parametrize(
+    "name, T",
+    [
+        # an extremal must be followed past many closest approaches (the vehicle rides a
+        # moving bubble of still air; the answer is the symmetric path along the axis)
+        ("trap", None),
+        # a band of counter-current: the approaches' numbering jumps between headings
+        ("stream", 5.267491044),
+        # the fastest hit is very sensitive to the heading (slope ~3e4 m/rad): the
+        # faster of two extremals, 1.0178077 against 1.0229962
+        ("three_obstacles", 1.017807713),
+    ],
+)
+@pytest.mark.parametrize("size", (36, 72))
+def test_the_issues_hard_peer_cases_are_found(name, T, size, monkeypatch):
+    """The three kinds of reachable target the fan used to report as infeasible
+    (dabry's trap, stream and three_obstacles), found whatever the fan's size."""
+    result = _solve(PEER[name], size, monkeypatch)
+    expected = _trap_axis_time() if T is None else T
+    assert result["final_time"] == pytest.approx(expected, abs=2e-9)
 
 
 @pytest.mark.parametrize("size", SIZES)
@@ -93,7 +103,6 @@ def _trap_axis_time() -> float:
     return float(sol.t_events[0][0])
 
 
-@pytest.mark.slow
 def test_peer_trap_rides_the_bubble_along_the_axis():
     result = flightopt.solve(PEER["trap"], method="shooting")
     assert result.success, result.message

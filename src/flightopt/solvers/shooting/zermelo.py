@@ -2,33 +2,32 @@
 
 An extremal is fixed by its initial heading β0: integrate the state with the steering
 equation (`zermelo_geometry`). Rather than guessing (β0, T) and hoping Newton's method
-converges (the seed's FindRoot), sample a fan of initial headings around the circle and
-follow each extremal to all its closest approaches to the target within a time window.
-The signed miss at a closest approach, m(β0) = (ṙ × (r − r_T))/|ṙ|, is continuous in β0
-as long as that approach is followed by continuity (`zermelo_fan`), and changes sign
-where an extremal passes through the target: a sign change between neighbouring
-headings brackets a hitting extremal, which Brent's method refines in β0 alone (T is the
-time of that closest approach). Where neighbouring extremals disagree — an approach near
-the target on one has no partner on the other — the fan is refined there
-(`zermelo_fan_search`), until it agrees everywhere before the fastest hit so far.
+converges (the seed's FindRoot), fly a fan of initial headings around the circle and
+watch its front, the extremals' end points at time t (`zermelo_sweep`): every point of
+it is reachable at t, and the minimum time is the first time the front passes over the
+target. The fan is refined near the target until the front is resolved there, and each
+crossing, in time order, gives a bracket of headings: on a closest approach followed
+by continuity in time (`zermelo_fan`), the signed miss m(β0) = (ṙ × (r − r_T))/|ṙ|
+changes sign across it, and Brent's method finds the heading, first at a loose
+tolerance, then at rtol 1e-12 to the last digits of β0. The first candidate that hits
+the target to its tolerance — 1e-9 of the length scale, or more where the miss is so
+sensitive to the heading that the last representable digits of β0 move it by more
+(`_tolerance`) — is the answer; so the answer depends neither on the fan's first size
+nor on how many times an extremal passes the target, and a candidate that fails hands
+over to the next. No crossing within the window doubles the window, up to HORIZON × the
+still-air time; none then means the target is not reached (infeasible).
 
-The candidates are found at a loose tolerance, then refined at rtol 1e-12 in time
-order until one hits the target to its tolerance: 1e-9 of the length scale, or more
-where the miss is so sensitive to the heading that the last representable digits of β0
-and the integration's rounding move it by more (`_tolerance`). The fastest hit is the
-answer. None within the window doubles the window, up to HORIZON × the still-air time;
-none then means the target is not reached (infeasible).
-
-Hundreds of extremals are flown a solve, so they are flown by `dop853.integrate`:
-`solve_ivp`'s DOP853, step for step, on plain floats, with the wind's velocity and
-gradient from one fused evaluation (`zermelo_flight`), about five times faster than
-`solve_ivp` on this three-state system.
+The brackets are solved by `dop853.integrate` (`solve_ivp`'s DOP853, step for step, on
+plain floats, with the wind's velocity and gradient from one fused evaluation:
+`zermelo_flight`); the fan itself flies as arrays (`zermelo_isochrones._fly`).
 """
 
 from __future__ import annotations
 
+import itertools
 import math
 import time
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -36,8 +35,8 @@ from ...problems.zermelo import Zermelo
 from ...result import Result, Status, Trajectory
 from .dop853 import integrate
 from .zermelo_fan import Fan
-from .zermelo_fan_search import Candidate, Search
 from .zermelo_geometry import geometry
+from .zermelo_sweep import Crossing, sweep
 
 METHOD = "shooting"
 RTOL = 1e-12
@@ -49,9 +48,10 @@ COARSE_RTOL = 1e-6
 COARSE_XTOL = 1e-7
 """The fan and a first root per bracket are found at this tolerance and to this width in
 the heading (rad): enough to tell the extremals apart and to rank them."""
-FINE_XTOL = 1e-12
-"""The final root in the heading (rad): the miss then moves by about 1e-12 of the
-distance, far inside the 1e-9 the hit must meet."""
+FINE_XTOL = 1e-15
+"""The final root in the heading (rad): in effect the last digits of β0 (Brent's method
+stops at 8.9e-16 relative): where the miss is sensitive to the heading (3e4 m/rad in
+dabry's three_obstacles) a root to 1e-12 rad would still miss by 3e-8 m."""
 HIT = 1e-9
 """A refined extremal hits the target if it passes within HIT × the length scale (the
 larger of the distance and 1 m), or within `_tolerance` where the miss is sensitive."""
@@ -64,7 +64,11 @@ SLOPE_SPAN = 1e-10
 VERIFY = 5e-9
 """A sensitive hit's tolerance stays under this × the length scale, half the
 re-simulation's 1e-8: a looser hit would not verify."""
-WINDOW = 3.0
+SPURIOUS = 1e-3
+"""A root whose approach still misses by more than this fraction of the length scale is
+a jump of the approach (a fold of the front), not a hit (the loose flights are good to
+~1e-6)."""
+WINDOW = 1.5
 """The extremals are first flown for WINDOW × the still-air time distance/airspeed ..."""
 HORIZON = 10.0
 """... and, if no hit is found, for twice as long, up to HORIZON × the still-air time."""
@@ -97,6 +101,20 @@ def _tolerance(base: float, slope: float) -> float:
     return max(base, min(VERIFY / HIT * base, slope * HEADING_NOISE))
 
 
+@dataclass
+class Candidate:
+    """A heading whose extremal passes through the target at about time T."""
+
+    T: float
+    heading: float
+    exact: bool = False
+    """True if the coarse fan flew it through the target (a symmetric extremal)."""
+    accepted: bool | None = None
+    """None until refined; then whether the refined hit met its tolerance."""
+    refined: tuple | None = None
+    """(T, heading, flight) of the refined hit, if accepted."""
+
+
 def _refine(c: Candidate, fine: Fan, within: float, base: float, still: float) -> None:
     """Refine candidate `c` at the full tolerance, from a narrow bracket around its loose
     root: set `c.accepted`, and `c.refined` = (T, β0, dense flight) if it hits."""
@@ -122,58 +140,79 @@ def _refine(c: Candidate, fine: Fan, within: float, base: float, still: float) -
         return
 
 
+def _candidate(crossing: Crossing, coarse: Fan, still: float) -> Candidate | None:
+    """The heading near the crossing's chord whose extremal, followed at the approach
+    nearest the crossing's time, passes through the target (loose tolerance): a root in
+    the chord, or in a neighbouring one (the target may pass close to a front point),
+    the earliest if several."""
+    if crossing.a == crossing.b:  # the coarse fan flew through the target
+        return Candidate(crossing.t, crossing.a % (2 * math.pi), exact=True)
+    until = 1.25 * crossing.t + 0.25 * still
+    scale = max(coarse.geometry.distance, 1.0)
+    edges = [crossing.a, crossing.b]
+    if math.isfinite(crossing.left):
+        edges = [crossing.left, *edges, crossing.right]
+    best = None
+    own = (crossing.a, crossing.b)
+    for a, b in sorted(itertools.pairwise(edges), key=lambda e: e != own):  # own first
+        found = coarse.root(a, b, crossing.t, crossing.t, COARSE_XTOL, until)
+        if found is None:
+            continue
+        h, hit = found
+        if hit.distance > SPURIOUS * scale:
+            continue  # the approach jumps in between (a fold of the front): not a hit
+        if best is None or hit.t < best.T:
+            best = Candidate(hit.t, h % (2 * math.pi))
+        if (a, b) == own:
+            break  # the chord's own root: the neighbours are not needed
+    return best
+
+
 def _search(problem: Zermelo, window: float, refine_all: bool = False):
-    """(candidates, nfev()) of a fan flown to `window` (s): the fastest candidates refined
-    in time order until one hits (all of them with `refine_all`), the fan refined until
-    it agrees before the fastest hit."""
+    """(candidates, crossings, nfev()) of a fan flown to `window` (s): the crossings of the
+    front over the target taken in time order, each solved for its heading and refined at
+    the full tolerance, until one hits (all of them with `refine_all`)."""
+    crossings, swept = sweep(problem, window, FAN)
     coarse = Fan(problem, window, COARSE_RTOL)
     fine = Fan(problem, window, RTOL, dense=True)
     still = coarse.geometry.still_time
     within = WITHIN * still
-    search = Search(coarse, FAN, within, COARSE_XTOL)
     base = HIT * max(coarse.geometry.distance, 1.0)
-
-    def cutoff() -> float:
-        found = search.candidates(refine_all)
-        return min((c.T for c in found if c.accepted is not False), default=window - within)
-
-    while True:
-        search.refine(cutoff)
-        found = search.candidates(refine_all)
-        best = min((c.refined[0] for c in found if c.refined), default=math.inf)
-        todo = [c for c in found if c.accepted is None]
-        if not refine_all:
-            todo = [c for c in todo if c.T <= best * (1 + NEAR_TIES)]
-        if not todo:
-            return found, lambda: coarse.nfev + fine.nfev
-        for c in todo:  # fastest first
-            if not refine_all and c.T > best * (1 + NEAR_TIES):
-                break
-            _refine(c, fine, within, base, still)
-            if c.refined:
-                best = min(best, c.refined[0])
+    found: list[Candidate] = []
+    best = math.inf
+    for crossing in crossings:  # time order
+        if not refine_all and crossing.t > best * (1 + NEAR_TIES) + within:
+            break
+        c = _candidate(crossing, coarse, still)
+        if c is None or any(abs(c.heading - o.heading) < 1e-9 for o in found):
+            continue
+        found.append(c)
+        _refine(c, fine, within, base, still)
+        if c.refined:
+            best = min(best, c.refined[0])
+    return found, swept, lambda: swept.nfev + coarse.nfev + fine.nfev
 
 
 def _hits(problem: Zermelo, refine_all: bool = False):
-    """(hits, candidates, nfev()) with each hit (T, β0, dense flight), fastest first: the
-    window doubled from WINDOW to HORIZON × the still-air time until a hit is found (at
-    once the whole horizon with `refine_all`)."""
+    """(hits, candidates, sweep, nfev()) with each hit (T, β0, dense flight), fastest
+    first: the window doubled from WINDOW to HORIZON × the still-air time until a hit is
+    found (at once the whole horizon with `refine_all`)."""
     still = geometry(problem).still_time
     window = (HORIZON if refine_all else min(WINDOW, HORIZON)) * still
     counters = []
     while True:
-        found, nfev = _search(problem, window, refine_all)
+        found, swept, nfev = _search(problem, window, refine_all)
         counters.append(nfev)
         hits = sorted((c.refined for c in found if c.refined), key=lambda hit: hit[:2])
         if hits or window >= HORIZON * still:
-            return hits, found, lambda: sum(n() for n in counters)
+            return hits, found, swept, lambda: sum(n() for n in counters)
         window = min(2 * window, HORIZON * still)
 
 
 def extremals(problem: Zermelo) -> list[tuple[float, float]]:
     """Every extremal through the target the fan finds, as (T, initial heading in rad),
     fastest first, each refined to full precision (for reports on local optima)."""
-    hits, _, _ = _hits(problem, refine_all=True)
+    hits, _, _, _ = _hits(problem, refine_all=True)
     return [(T, h) for T, h, _ in hits]
 
 
@@ -210,8 +249,8 @@ def solve(problem: Zermelo) -> Result:
     if outside is not None:
         return Result(problem.kind, METHOD, Status.INFEASIBLE, outside, stats={})
     horizon = HORIZON * shape.still_time
-    hits, found, nfev = _hits(problem)
-    stats = {"nfev": nfev(), "extremals": len(found)}
+    hits, found, swept, nfev = _hits(problem)
+    stats = {"nfev": nfev(), "extremals": len(found), "fan": swept.flown}
     if not hits:
         stats["wall_time"] = time.perf_counter() - start
         time_range = getattr(problem.wind, "time_range", None)

@@ -57,6 +57,11 @@ MAX_ROUNDS = 3
 """Rounds of refinement at most (each flies the new headings together)."""
 FINEST = 64
 """Headings are never closer than 1/FINEST of the first sampling's step."""
+MAX_STEPS = 1000
+MIN_STEP = 1e-6
+"""An extremal stops after MAX_STEPS steps or when its step falls below MIN_STEP × the
+time flown to (one drawn into a point vortex would shrink its steps without end and
+hold up every other)."""
 SAFETY, MIN_FACTOR, MAX_GROWTH, EXPONENT = 0.9, 0.2, 10.0, -1.0 / 8.0
 """DOP853's step-size control (as in `dop853`)."""
 
@@ -175,6 +180,7 @@ def _fly(rhs, stops, y0: np.ndarray, times: np.ndarray) -> np.ndarray:
     t, y = np.zeros(m), y0.astype(float)
     h = np.full(m, times[-1] / 1000)
     k = np.zeros(m, dtype=int)  # each column's next time
+    steps = np.zeros(m, dtype=int)
     rejected = np.zeros(m, dtype=bool)
     K = np.empty((N_STAGES + 1, n, m))
     with np.errstate(all="ignore"):  # extremals that fail become NaN and are dropped
@@ -198,7 +204,8 @@ def _fly(rhs, stops, y0: np.ndarray, times: np.ndarray) -> np.ndarray:
                 rejected = ~accept
                 t = np.where(accept, np.where(clipped, target, t + step), t)
                 y[:, accept], f[:, accept] = y_new[:, accept], f_new[:, accept]
-                stopped = ~np.isfinite(error) | (h < 1e-12 * times[-1])
+                steps += 1
+                stopped = ~np.isfinite(error) | (h < MIN_STEP * times[-1]) | (steps > MAX_STEPS)
                 for i, e in enumerate(stops):
                     after = g[i].copy()
                     after[accept] = _event_values(e, t[accept], y[:, accept], f[:, accept])
@@ -208,13 +215,14 @@ def _fly(rhs, stops, y0: np.ndarray, times: np.ndarray) -> np.ndarray:
                 out[:, k[reached], columns[reached]] = y[:, reached]
                 k[reached] += 1
                 keep = ~stopped & (k < times.size)
-                columns, t, y, f, h, k = (
+                columns, t, y, f, h, k, steps = (
                     columns[keep],
                     t[keep],
                     y[:, keep],
                     f[:, keep],
                     h[keep],
                     k[keep],
+                    steps[keep],
                 )
                 rejected, g = rejected[keep], [v[keep] for v in g]
         except FlightoptError:  # the wind refuses a time or place: what flew so far stays
