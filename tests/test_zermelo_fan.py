@@ -110,7 +110,16 @@ def test_peer_trap_rides_the_bubble_along_the_axis():
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name", sorted(PEER))
+@pytest.mark.parametrize("name", sorted(set(PEER) - {"moving_vortices"}))
 def test_peer_case_is_solved_the_same_for_every_fan_size(name, monkeypatch):
     times = [_solve(PEER[name], size, monkeypatch)["final_time"] for size in SIZES]
     assert max(times) - min(times) <= 1e-8 * max(times[0], 1.0), times
+
+
+@pytest.mark.slow
+def test_peer_moving_vortices_for_two_fan_sizes(monkeypatch):
+    """Four moving vortices with cores of 1 mm (32 m/s at the core's edge): the extremals
+    drawn into them make each solve take about a minute, so two fan sizes only."""
+    times = [_solve(PEER["moving_vortices"], size, monkeypatch)["final_time"] for size in (36, 72)]
+    assert times[0] == pytest.approx(times[1], abs=1e-8)
+    assert times[0] == pytest.approx(0.8341152362, abs=1e-9)
