@@ -25,6 +25,7 @@ from flightopt.errors import FlightoptError, InvalidInputError
 from flightopt.io._schema import REQUIRED, Key, Tables, Variant
 from flightopt.io.scenario import from_dict
 from flightopt.models.wind import Uniform
+from flightopt.models.wind_sphere import SolidBodyRotation
 from flightopt.problems._fields import declaration, declared
 from flightopt.problems.aircraft import Aircraft, AircraftClimb, FlightState
 from flightopt.problems.descent import DescentStart, LandingSite, PoweredDescent
@@ -32,9 +33,8 @@ from flightopt.problems.evasion import Evasion
 from flightopt.problems.goddard import Goddard
 from flightopt.problems.landing import Environment, InitialState, SoftLanding, Vehicle
 from flightopt.problems.max_range import MaxRange
-from flightopt.problems.vertical_ascent import VerticalAscent
-from flightopt.models.wind_sphere import SolidBodyRotation
 from flightopt.problems.obstacles import Circle
+from flightopt.problems.vertical_ascent import VerticalAscent
 from flightopt.problems.zermelo import Point, Zermelo
 from flightopt.problems.zermelo_sphere import LatLon, ZermeloSphere
 from sweep_helpers import write_sweep

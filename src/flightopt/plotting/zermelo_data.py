@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import cast
 
 import numpy as np
 
@@ -131,21 +132,25 @@ def _lon_lat(s: np.ndarray, reference: float) -> tuple[np.ndarray, np.ndarray]:
     return lon - lon[0] + float(near(lon[0], reference)), lat
 
 
-def zones(problem, reference: float = 0.0, points: int = 180) -> list[tuple[np.ndarray, ...]]:
+def zones(
+    problem, reference: float = 0.0, points: int = 180
+) -> list[tuple[np.ndarray, np.ndarray]]:
     """The outline (x, y) of every no-fly zone, closed: on the plane in m; on the sphere
     (lon, lat) in deg near `reference`, a circle as the small circle at its radius along
     the surface and a polygon's edges as great-circle arcs."""
     from ..problems.obstacles import Circle
+    from ..problems.zermelo import Point
+    from ..problems.zermelo_sphere import LatLon
 
-    out = []
+    out: list[tuple[np.ndarray, np.ndarray]] = []
     sphere = on_sphere(problem)
     for zone in getattr(problem, "obstacles", ()):
         if isinstance(zone, Circle) and not sphere:
             a = np.linspace(0.0, 2 * math.pi, points)
-            c = zone.centre
+            c = cast(Point, zone.centre)
             out.append((c.x + zone.radius * np.cos(a), c.y + zone.radius * np.sin(a)))
         elif isinstance(zone, Circle):
-            centre = np.array(zone.centre.unit_vector())
+            centre = np.array(cast(LatLon, zone.centre).unit_vector())
             east = np.cross([0.0, 0.0, 1.0], centre)
             if np.linalg.norm(east) < 1e-12:  # centred on a pole
                 east = np.array([0.0, 1.0, 0.0])
@@ -156,11 +161,11 @@ def zones(problem, reference: float = 0.0, points: int = 180) -> list[tuple[np.n
             s = math.cos(rho) * centre + math.sin(rho) * (np.cos(a) * north + np.sin(a) * east)
             out.append(_lon_lat(s, reference))
         elif not sphere:
-            xs = [p.x for p in zone.points]
-            ys = [p.y for p in zone.points]
+            xs = [cast(Point, p).x for p in zone.points]
+            ys = [cast(Point, p).y for p in zone.points]
             out.append((np.array([*xs, xs[0]]), np.array([*ys, ys[0]])))
         else:
-            corners = [np.array(p.unit_vector()) for p in zone.points]
+            corners = [np.array(cast(LatLon, p).unit_vector()) for p in zone.points]
             arcs = [
                 _slerp(a, b, 24) for a, b in zip(corners, [*corners[1:], corners[0]], strict=True)
             ]
