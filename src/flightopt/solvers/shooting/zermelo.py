@@ -125,8 +125,8 @@ def _refine(c: Candidate, fine: Fan, within: float, base: float, still: float) -
         if hit is not None and hit.distance <= base:
             c.accepted, c.refined = True, (hit.t, c.heading, fine.flight(c.heading))
             return
-    h = c.heading
-    for width in (1e-6, 1e-4, 1e-2):
+    h = _secant(c, fine, within, until)
+    for width in (1e-8, 1e-6, 1e-4, 1e-2):
         record: list = []
         found = fine.root(h - width, h + width, c.T, c.T, FINE_XTOL, until, record)
         if found is None:
@@ -138,6 +138,19 @@ def _refine(c: Candidate, fine: Fan, within: float, base: float, still: float) -
             c.accepted = True
             c.refined = (hit.t, root % (2 * math.pi), fine.flight(root))
         return
+
+
+def _secant(c: Candidate, fine: Fan, within: float, until: float) -> float:
+    """The loose root moved by one secant step of the fine miss (two fine flights): the
+    loose flights put it some 1e-6 off, the secant step within the narrowest bracket
+    tried, so that Brent's method starts close."""
+    step = 1e-7
+    a = fine.tracked(c.heading, c.T, within, until)
+    b = fine.tracked(c.heading + step, c.T, within, until)
+    if a is None or b is None or a.miss == b.miss:
+        return c.heading
+    moved = -a.miss * step / (b.miss - a.miss)
+    return c.heading + moved if abs(moved) < 1e-2 else c.heading
 
 
 def _candidate(crossing: Crossing, coarse: Fan, still: float) -> Candidate | None:
