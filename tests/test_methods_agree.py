@@ -72,7 +72,9 @@ def test_methods_agree_on_random_scenarios(variant, data):
 
 def test_random_scenarios_are_mostly_admissible():
     """Guard against the property above passing vacuously on infeasible draws."""
-    from hypothesis import find
+    from hypothesis import Phase, find
 
-    problem = find(scenarios("variable-mass"), lambda p: flightopt.solve(p).success)
+    # the first admissible draw will do: shrinking it (each step a solve) can take minutes
+    once = settings(phases=[Phase.generate], database=None)
+    problem = find(scenarios("variable-mass"), lambda p: flightopt.solve(p).success, settings=once)
     assert flightopt.solve(problem, method="shooting").success
