@@ -7,6 +7,7 @@ the problem's named quantities (SI units), the trajectory and the verification.
 from __future__ import annotations
 
 import enum
+import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field, replace
 from typing import Any
@@ -144,6 +145,31 @@ class Verification:
     message: str
     method: str = "solve_ivp"
     trajectory: Trajectory | None = None
+
+    def __post_init__(self) -> None:
+        # A limit of infinity (from a length scale of 1e200 m) or an error of NaN proves
+        # nothing: such a check never passes.
+        if not self.passed:
+            return
+        limits = sorted(name for name, tol in self.tolerances.items() if not _finite(tol))
+        errors = sorted(name for name, e in self.errors.items() if not _finite(e))
+        if limits or errors:
+            why = [f"the limit of {name} is not finite" for name in limits]
+            why += [f"{name} is not a finite number" for name in errors]
+            object.__setattr__(self, "passed", False)
+            object.__setattr__(
+                self,
+                "message",
+                f"{self.message}; but {' and '.join(why)}, so the check proves nothing "
+                "(the problem's scales are beyond what a re-simulation can resolve)",
+            )
+
+
+def _finite(value: object) -> bool:
+    try:
+        return math.isfinite(float(value))  # type: ignore[arg-type]
+    except (TypeError, ValueError, OverflowError):
+        return False
 
 
 @dataclass(frozen=True)
