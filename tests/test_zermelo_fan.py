@@ -123,3 +123,14 @@ def test_peer_moving_vortices_for_two_fan_sizes(monkeypatch):
     times = [_solve(PEER["moving_vortices"], size, monkeypatch)["final_time"] for size in (36, 72)]
     assert times[0] == pytest.approx(times[1], abs=1e-8)
     assert times[0] == pytest.approx(0.8341152362, abs=1e-9)
+
+
+def test_a_wind_far_faster_than_the_airspeed():
+    """Carried half round a vortex at 16 000 × the airspeed: the front is a speck that
+    moves far between two records. The reference is the answer of the fan by numbered
+    closest approaches (commit a385245), an independent method: 0.19736797029 s."""
+    wind = flightopt.wind.RankineVortex(x0=0.0, y0=0.0, circulation=100.0, core_radius=0.5)
+    problem = Zermelo(0.001, wind, Point(1.0, 0.0), Point(-1.0, 0.0))
+    result = flightopt.solve(problem, method="shooting")
+    assert result.success, result.message
+    assert result["final_time"] == pytest.approx(0.19736797029, rel=1e-9)

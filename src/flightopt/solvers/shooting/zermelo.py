@@ -31,6 +31,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ...errors import FlightoptError
 from ...problems.zermelo import Zermelo
 from ...result import Result, Status, Trajectory
 from .dop853 import integrate
@@ -68,6 +69,9 @@ SPURIOUS = 1e-3
 """A root whose approach still misses by more than this fraction of the length scale is
 a jump of the approach (a fold of the front), not a hit (the loose flights are good to
 ~1e-6)."""
+DRIFT = 4.0
+"""Where the wind at an end exceeds this × the airspeed, the first window is set by the
+ground speed it gives, not by the still-air time (`_drift_time`)."""
 WINDOW = 1.5
 """The extremals are first flown for WINDOW × the still-air time distance/airspeed ..."""
 HORIZON = 10.0
@@ -206,12 +210,32 @@ def _search(problem: Zermelo, window: float, refine_all: bool = False):
     return found, swept, lambda: swept.nfev + coarse.nfev + fine.nfev
 
 
+def _drift_time(problem) -> float:
+    """The distance over the airspeed plus the wind at the start or the target, where
+    the wind there is more than DRIFT × the airspeed (a vehicle mostly carried: the
+    still-air time would be a window of hours for a trip of seconds); else infinity."""
+    p = problem
+    try:
+        if hasattr(p.start, "lat"):
+            ends = [(math.radians(q.lat), math.radians(q.lon)) for q in (p.start, p.target)]
+        else:
+            ends = [(q.x, q.y) for q in (p.start, p.target)]
+        wind = max(math.hypot(*map(float, p.wind.velocity(*e, 0.0))) for e in ends)
+    except (ArithmeticError, ValueError, TypeError, FlightoptError):
+        return math.inf
+    if not wind > DRIFT * p.airspeed:
+        return math.inf
+    return p.distance / (p.airspeed + wind)
+
+
 def _hits(problem: Zermelo, refine_all: bool = False):
     """(hits, candidates, sweep, nfev()) with each hit (T, β0, dense flight), fastest
     first: the window doubled from WINDOW to HORIZON × the still-air time until a hit is
     found (at once the whole horizon with `refine_all`)."""
     still = geometry(problem).still_time
     window = (HORIZON if refine_all else min(WINDOW, HORIZON)) * still
+    if not refine_all:
+        window = min(window, WINDOW * _drift_time(problem))
     counters = []
     while True:
         found, swept, nfev = _search(problem, window, refine_all)

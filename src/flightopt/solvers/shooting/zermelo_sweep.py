@@ -38,6 +38,12 @@ RESOLUTION = 0.05
 MOVE = 0.15
 """Between two records the front may move at most this × the distance (90th
 percentile), or the records are made closer (a wind much faster than the airspeed)."""
+TINY = 10.0
+"""A front whose chords are shorter than 1/TINY of its motion between two records counts
+as crossing the target when the target lies within that motion of a chord."""
+MAX_RECORDS = 2000
+"""At most this many records of the front (a wind thousands of times the airspeed would
+ask for more; the crossings are then only less well placed in time)."""
 BROKEN = 0.5
 """A chord one of whose extremals stopped is split if the other end lies within this ×
 the distance of the target."""
@@ -100,15 +106,16 @@ class Sweep:
         self.flown = size
         self.until = math.inf
         """New headings are flown to here only (the first resolved crossing, and a bit)."""
-        dt = shape.still_time / SAMPLES_PER_STILL_TIME
+        # records by the still-air time, or finer for a short window (a fast wind)
+        dt = min(shape.still_time, window / 1.5) / SAMPLES_PER_STILL_TIME
         for _ in range(4):  # records close enough that the front moves little between them
             self.times = dt * np.arange(1, max(2, math.ceil(window / dt)) + 1)
             self.points = self._fly(self.headings)
             step = np.linalg.norm(np.diff(self.points, axis=0), axis=-1)
             moved = float(np.nanpercentile(step, 90)) if np.isfinite(step).any() else 0.0
-            if not moved > MOVE * self.distance:
+            if not moved > MOVE * self.distance or self.times.size >= MAX_RECORDS:
                 break
-            dt *= max(0.05, MOVE * self.distance / moved)
+            dt = max(dt * max(0.05, MOVE * self.distance / moved), window / MAX_RECORDS)
 
     def _fly(self, headings: np.ndarray) -> np.ndarray:
         """(count, n, 3) front points of the extremals from `headings`, m (NaN after
@@ -152,7 +159,16 @@ class Sweep:
             if not (n2 > 0 and np.all(np.isfinite(d))):
                 continue
             u = float((self.target - p) @ d) / n2
-            if -ON_CHORD <= u <= 1 + ON_CHORD:
+            # the chord is interpolated in time: where the front moves further than its
+            # own size between records (a wind far faster than the airspeed), the target
+            # may lie off the interpolated chord by up to that motion
+            moved = max(
+                float(np.linalg.norm(P[k + 1, j] - P[k, j])),
+                float(np.linalg.norm(Q[k + 1, j] - Q[k, j])),
+            )
+            off = float(np.linalg.norm(p + min(max(u, 0.0), 1.0) * d - self.target))
+            tiny = moved > TINY * max(length[k, j], length[k + 1, j])
+            if -ON_CHORD <= u <= 1 + ON_CHORD or (tiny and off <= moved):
                 t = self.times[k] + tau * (self.times[k + 1] - self.times[k])
                 short = max(length[k, j], length[k + 1, j]) <= RESOLUTION * self.distance
                 out.append(
