@@ -28,15 +28,11 @@ RELATIVE_TOLERANCE = 1e-8
 def verify(problem: Zermelo, result: Result) -> Verification:
     T = result.quantities["final_time"]
     heading = result.control_laws["heading"]
-    tol = {"miss_distance": RELATIVE_TOLERANCE * max(problem.distance, 1.0)}
-    if not (T >= 0 and math.isfinite(T)):
-        return Verification(False, {"miss_distance": math.nan}, tol, f"inadmissible T = {T}")
+    tol = tolerances(problem)
+    early = claimed_time(problem, T, tol)
+    if early is not None:
+        return early
     p0 = [problem.start.x, problem.start.y]
-    if T == 0:
-        miss = problem.distance
-        return Verification(
-            miss <= tol["miss_distance"], {"miss_distance": miss}, tol, "start is the target"
-        )
 
     def rhs(t, s):
         return problem.rhs(t, s[0], s[1], float(heading(t)))
@@ -54,13 +50,38 @@ def verify(problem: Zermelo, result: Result) -> Verification:
         states={"x": xs, "y": ys},
         controls={"heading": np.array([float(heading(s)) for s in t])},
     )
+    return verdict(problem, flight, T, miss, tol, trajectory)
+
+
+def tolerances(problem) -> dict[str, float]:
+    """The miss allowed: RELATIVE_TOLERANCE of the length scale (at least 1 m)."""
+    return {"miss_distance": RELATIVE_TOLERANCE * max(problem.distance, 1.0)}
+
+
+def claimed_time(problem, T: float, tol: dict[str, float]) -> Verification | None:
+    """The verdict on a final time that needs no flight (not admissible, or 0), or None."""
+    if not (T >= 0 and math.isfinite(T)):
+        return Verification(False, {"miss_distance": math.nan}, tol, f"inadmissible T = {T}")
+    if T == 0:
+        miss = problem.distance
+        return Verification(
+            miss <= tol["miss_distance"], {"miss_distance": miss}, tol, "start is the target"
+        )
+    return None
+
+
+def verdict(
+    problem, flight, T: float, miss: float, tol, trajectory: Trajectory, noun="path", unit=""
+) -> Verification:
+    """The verdict on a flown route: its miss against the tolerance, and the no-fly zones
+    (`check_zones`); `noun` and `unit` word the message ("route", " m" on the sphere)."""
     errors = {"miss_distance": miss}
     passed = miss <= tol["miss_distance"]
     message = (
-        f"re-simulated path ends {miss:.2g} from the target"
+        f"re-simulated {noun} ends {miss:.2g}{unit} from the target"
         if passed
-        else f"re-simulation of the heading misses the target by {miss:.3g} > "
-        f"{tol['miss_distance']:.3g}"
+        else f"re-simulation of the heading misses the target by {miss:.3g}{unit} > "
+        f"{tol['miss_distance']:.3g}{unit}"
     )
     entry = check_zones(problem, flight.arcs[0], T, errors, tol)
     if entry is not None:

@@ -19,12 +19,7 @@ import numpy as np
 from ..problems.zermelo_sphere import ZermeloSphere
 from ..result import Result, Trajectory, Verification
 from ._flight import Arc, FlightFailed, fly
-from .obstacles import check_zones
-
-RTOL = 1e-12
-ATOL = 1e-12
-METHOD = "DOP853"
-RELATIVE_TOLERANCE = 1e-8
+from .zermelo import ATOL, METHOD, RTOL, claimed_time, tolerances, verdict
 
 
 def _east_north(s):
@@ -41,14 +36,10 @@ def _lat_lon(s) -> tuple[float, float]:
 def verify(problem: ZermeloSphere, result: Result) -> Verification:
     T = result.quantities["final_time"]
     heading = result.control_laws["heading"]
-    tol = {"miss_distance": RELATIVE_TOLERANCE * max(problem.distance, 1.0)}
-    if not (T >= 0 and math.isfinite(T)):
-        return Verification(False, {"miss_distance": math.nan}, tol, f"inadmissible T = {T}")
-    if T == 0:
-        miss = problem.distance
-        return Verification(
-            miss <= tol["miss_distance"], {"miss_distance": miss}, tol, "start is the target"
-        )
+    tol = tolerances(problem)
+    early = claimed_time(problem, T, tol)
+    if early is not None:
+        return early
     time_range = getattr(problem.wind, "time_range", None)
     if time_range is not None and T > time_range[1]:
         return Verification(
@@ -104,15 +95,4 @@ def verify(problem: ZermeloSphere, result: Result) -> Verification:
         states={"lat": lat, "lon": lon},
         controls={"heading": np.array([float(heading(s)) for s in t])},
     )
-    errors = {"miss_distance": miss}
-    passed = miss <= tol["miss_distance"]
-    message = (
-        f"re-simulated route ends {miss:.2g} m from the target"
-        if passed
-        else f"re-simulation of the heading misses the target by {miss:.3g} m > "
-        f"{tol['miss_distance']:.3g} m"
-    )
-    entry = check_zones(problem, flight.arcs[0], T, errors, tol)
-    if entry is not None:
-        passed, message = False, entry if passed else f"{message}; {entry}"
-    return Verification(passed, errors, tol, message, f"solve_ivp {METHOD}", trajectory)
+    return verdict(problem, flight, T, miss, tol, trajectory, noun="route", unit=" m")
